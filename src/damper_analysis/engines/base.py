@@ -1,0 +1,43 @@
+"""What every engine adapter offers: render a scene to input files, run them, parse the
+output into the standard trace (damper_analysis.trace), with the same failure rules.
+
+A run directory holds the rendered inputs, the engine's raw output and its log; the trace
+(trace.csv + trace.json) appears only when the run finished and parsed cleanly.
+"""
+
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+from collections.abc import Callable
+from pathlib import Path
+
+from ..scene import Scene
+from ..trace import Trace
+
+Progress = Callable[[float], None]
+
+
+class EngineError(RuntimeError):
+    """A failed engine run; the message quotes the engine's error and names its log."""
+
+    def __init__(self, message: str, log: Path | None = None):
+        self.log = log
+        super().__init__(message + (f"\n  log: {log}" if log else ""))
+
+
+class Engine(ABC):
+    """One DEM engine behind the package's interface."""
+
+    name: str
+
+    @abstractmethod
+    def render(self, scene: Scene, outdir: Path) -> Path:
+        """Write the engine's input files for `scene` into outdir; returns the main input."""
+
+    @abstractmethod
+    def run(self, scene: Scene, outdir: Path, *, progress: Progress | None = None, **options) -> Trace:
+        """Render, run, parse; write and return the trace. Raises EngineError on failure
+        (keeping the log) and writes no trace then."""
+
+    def version(self) -> str:
+        return "unknown"

@@ -1,0 +1,424 @@
+"""The scene: one validated description of a particle damper (or a verification set-up).
+
+A scene YAML has the sections `container`, `particles`, `contact`, `effects`, `numerics`
+(see config/scenes/*.yaml and the JSON schema in workflow/schemas/scene.schema.json, which
+is generated from these types). Geometry convention shared by every engine: x is the
+vibration direction; with box displacement X the inner region is
+x in [X - Lx/2, X + Lx/2], y in [-Ly/2, Ly/2], z in [0, Lz]; gravity acts along -z.
+
+Effects are switched in `effects`; a parameter of an effect that is off is an error, and a
+missing parameter of an effect that is on is an error too. Restitution in a scene is the
+*achieved* coefficient of a binary collision; each engine adapter maps it to its own input.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+from pathlib import Path
+from typing import Annotated, Any, Literal
+
+import yaml
+from pydantic import (
+    BaseModel,
+    ConfigDict,
+    Field,
+    ValidationError,
+    ValidationInfo,
+    field_validator,
+    model_validator,
+)
+
+from . import materials as matlib
+from .materials import Material
+
+Positive = Annotated[float, Field(gt=0)]
+Vec3 = tuple[float, float, float]
+
+
+class SceneError(ValueError):
+    """A scene that cannot be simulated; the message names the field and what is allowed."""
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+def _resolve_material(value: Any, info: ValidationInfo) -> Any:
+    """A material given by name is looked up in the library passed as validation context."""
+    if isinstance(value, str):
+        lib = (info.context or {}).get("materials") or matlib.library()
+        if value not in lib:
+            raise ValueError(f"unknown material {value!r}; the library has: {', '.join(sorted(lib))}")
+        return lib[value]
+    return value
+
+
+class Excitation(_Strict):
+    """How the box moves: held (`fixed`), released from an initial state (`free_decay`), or
+    driven by a prescribed harmonic displacement X(t) = A sin(2 pi f t) (`harmonic`)."""
+
+    kind: Literal["fixed", "free_decay", "harmonic"]
+    initial_displacement: float | None = None
+    initial_velocity: float | None = None
+    amplitude: Positive | None = None
+    frequency: Positive | None = None
+
+    @model_validator(mode="after")
+    def _parameters_match_kind(self) -> "Excitation":
+        free = {"initial_displacement", "initial_velocity"}
+        harmonic = {"amplitude", "frequency"}
+        given = {k for k in free | harmonic if getattr(self, k) is not None}
+        allowed = {"fixed": {"initial_displacement"}, "free_decay": free, "harmonic": harmonic}[self.kind]
+        extra = given - allowed
+        if extra:
+            raise ValueError(
+                f"{', '.join(sorted(extra))} not allowed for kind {self.kind!r} (allowed: {', '.join(sorted(allowed)) or 'none'})"
+            )
+        if self.kind == "harmonic" and given != harmonic:
+            raise ValueError("kind 'harmonic' needs amplitude and frequency")
+        if self.kind == "free_decay" and not given:
+            raise ValueError("kind 'free_decay' needs initial_displacement or initial_velocity")
+        return self
+
+    @property
+    def x0(self) -> float:
+        return self.initial_displacement or 0.0
+
+    @property
+    def v0(self) -> float:
+        return self.initial_velocity or 0.0
+
+
+class Container(_Strict):
+    """The box: inner size, wall material, and its SDOF parameters (mass M, spring k, damper C)."""
+
+    inner_size: tuple[Positive, Positive, Positive]
+    wall_material: Material
+    mass: Positive | None = None
+    stiffness: Positive | None = None
+    damper: Annotated[float, Field(ge=0)] | None = None
+    excitation: Excitation
+
+    _material = field_validator("wall_material", mode="before")(_resolve_material)
+
+    @property
+    def volume(self) -> float:
+        lx, ly, lz = self.inner_size
+        return lx * ly * lz
+
+
+class SizeDistribution(_Strict):
+    """Diameters drawn uniformly in [min, max] from the packing seed."""
+
+    kind: Literal["uniform"] = "uniform"
+    min: Positive
+    max: Positive
+
+    @model_validator(mode="after")
+    def _ordered(self) -> "SizeDistribution":
+        if self.max < self.min:
+            raise ValueError(f"max {self.max} is below min {self.min}")
+        return self
+
+
+class ParticleGroup(_Strict):
+    """Spheres of one material: a fixed diameter or a size distribution; a count, a total
+    mass, or explicit positions (verification scenes)."""
+
+    material: Material
+    diameter: Positive | None = None
+    size_distribution: SizeDistribution | None = None
+    count: Annotated[int, Field(ge=1)] | None = None
+    total_mass: Positive | None = None
+    positions: list[Vec3] | None = None
+    velocities: list[Vec3] | None = None
+    angular_velocities: list[Vec3] | None = None
+
+    _material = field_validator("material", mode="before")(_resolve_material)
+
+    @model_validator(mode="after")
+    def _one_of_each(self) -> "ParticleGroup":
+        if (self.diameter is None) == (self.size_distribution is None):
+            raise ValueError("give exactly one of diameter or size_distribution")
+        amounts = [k for k in ("count", "total_mass", "positions") if getattr(self, k) is not None]
+        if len(amounts) != 1:
+            raise ValueError(f"give exactly one of count, total_mass or positions (got {amounts or 'none'})")
+        for key in ("velocities", "angular_velocities"):
+            values = getattr(self, key)
+            if values is not None:
+                if self.positions is None:
+                    raise ValueError(f"{key} needs explicit positions")
+                if len(values) != len(self.positions):
+                    raise ValueError(f"{key} has {len(values)} rows but positions has {len(self.positions)}")
+        return self
+
+    @property
+    def mean_diameter(self) -> float:
+        if self.diameter is not None:
+            return self.diameter
+        return 0.5 * (self.size_distribution.min + self.size_distribution.max)
+
+    @property
+    def max_diameter(self) -> float:
+        return self.diameter if self.diameter is not None else self.size_distribution.max
+
+    @property
+    def min_diameter(self) -> float:
+        return self.diameter if self.diameter is not None else self.size_distribution.min
+
+    @property
+    def mean_mass(self) -> float:
+        """Mass of a sphere of the mean volume (exact for a fixed diameter)."""
+        import math
+
+        if self.diameter is not None:
+            d3 = self.diameter**3
+        else:  # mean of d^3 for d uniform in [a, b]
+            a, b = self.size_distribution.min, self.size_distribution.max
+            d3 = (b**4 - a**4) / (4 * (b - a)) if b > a else a**3
+        return self.material.density * math.pi * d3 / 6.0
+
+    @property
+    def n(self) -> int:
+        """Number of spheres: given, from positions, or the total mass rounded to whole spheres."""
+        if self.count is not None:
+            return self.count
+        if self.positions is not None:
+            return len(self.positions)
+        return max(1, round(self.total_mass / self.mean_mass))
+
+
+class Particles(_Strict):
+    """The fill: one or more groups, placed from a seed (unless positions are given)."""
+
+    seed: Annotated[int, Field(ge=0)] = 0
+    groups: list[ParticleGroup] = Field(min_length=1)
+
+    @model_validator(mode="before")
+    @classmethod
+    def _single_group_shorthand(cls, data: Any) -> Any:
+        # `particles: {material, diameter, count, seed}` is one group.
+        if isinstance(data, dict) and "groups" not in data:
+            data = dict(data)
+            seed = data.pop("seed", 0)
+            return {"seed": seed, "groups": [data]}
+        return data
+
+    @property
+    def count(self) -> int:
+        return sum(g.n for g in self.groups)
+
+    @property
+    def total_mass(self) -> float:
+        return sum(g.n * g.mean_mass for g in self.groups)
+
+    @property
+    def volume(self) -> float:
+        return sum(g.n * g.mean_mass / g.material.density for g in self.groups)
+
+    @property
+    def placed(self) -> bool:
+        return all(g.positions is not None for g in self.groups)
+
+
+class PairValues(_Strict):
+    """A coefficient for particle-particle and particle-wall contacts."""
+
+    particle_particle: float
+    particle_wall: float
+
+
+class Restitution(PairValues):
+    particle_particle: Annotated[float, Field(gt=0, le=1)]
+    particle_wall: Annotated[float, Field(gt=0, le=1)]
+
+
+class Friction(PairValues):
+    particle_particle: Annotated[float, Field(ge=0)]
+    particle_wall: Annotated[float, Field(ge=0)]
+
+
+class Contact(_Strict):
+    """Contact coefficients; restitution is the achieved value of a binary collision."""
+
+    restitution: Restitution
+    friction: Friction | None = None
+    rolling_friction: Friction | None = None
+
+
+class Effects(_Strict):
+    """The physics the scene calls for. An effect that is off is not simulated at all."""
+
+    gravity: bool = True
+    friction: bool = True
+    rolling_resistance: bool = False
+    damper: bool = False
+    settling: bool = False
+    # Forcing is not a switch here: it is container.excitation.kind == "harmonic".
+
+
+class Numerics(_Strict):
+    """Time step (absolute, or a fraction of the critical step), duration, output interval."""
+
+    timestep: Positive | None = None
+    timestep_fraction: Annotated[float, Field(gt=0, le=1)] | None = None
+    duration: Positive
+    output_interval: Positive
+    settling_time: Positive | None = None
+    max_impact_speed: Positive | None = None
+    allow_unstable_timestep: bool = False
+
+    @model_validator(mode="after")
+    def _one_step(self) -> "Numerics":
+        if (self.timestep is None) == (self.timestep_fraction is None):
+            raise ValueError("give exactly one of timestep (s) or timestep_fraction (of the critical step)")
+        if self.output_interval > self.duration:
+            raise ValueError(f"output_interval {self.output_interval} exceeds duration {self.duration}")
+        return self
+
+
+class Scene(_Strict):
+    """A whole scene; cross-section rules (effects vs parameters, fit) are checked here."""
+
+    name: str = "scene"
+    description: str | None = None
+    assumptions: dict[str, str] | None = None
+    container: Container
+    particles: Particles
+    contact: Contact
+    effects: Effects = Effects()
+    numerics: Numerics
+
+    @model_validator(mode="after")
+    def _consistent(self) -> "Scene":
+        c, fx, num = self.container, self.effects, self.numerics
+        _effect_parameter(fx.friction, "contact.friction", self.contact.friction, "effects.friction")
+        _effect_parameter(fx.rolling_resistance, "contact.rolling_friction", self.contact.rolling_friction, "effects.rolling_resistance")
+        _effect_parameter(fx.damper, "container.damper", c.damper, "effects.damper")
+        _effect_parameter(fx.settling, "numerics.settling_time", num.settling_time, "effects.settling")
+        if fx.rolling_resistance and not fx.friction:
+            raise ValueError("effects.rolling_resistance needs effects.friction (rolling resistance acts through contact friction)")
+        kind = c.excitation.kind
+        for key in ("mass", "stiffness"):
+            value = getattr(c, key)
+            if kind == "free_decay" and value is None:
+                raise ValueError(f"container.{key} is required for excitation kind 'free_decay'")
+            if kind != "free_decay" and value is not None:
+                raise ValueError(f"container.{key} is only used with excitation kind 'free_decay' (kind is {kind!r})")
+        if fx.damper and kind != "free_decay":
+            raise ValueError(f"effects.damper acts on a free box; excitation kind is {kind!r}")
+        _check_fit(self)
+        return self
+
+    # Convenience views -------------------------------------------------------------
+    @property
+    def box_motion(self) -> Literal["fixed", "free", "harmonic"]:
+        return {"fixed": "fixed", "free_decay": "free", "harmonic": "harmonic"}[self.container.excitation.kind]
+
+    @property
+    def mass_ratio(self) -> float | None:
+        m = self.container.mass
+        return self.particles.total_mass / m if m else None
+
+    @property
+    def fill_fraction(self) -> float:
+        return self.particles.volume / self.container.volume
+
+    def digest(self) -> str:
+        """A stable hash of the validated scene (materials resolved): same physics, same hash."""
+        text = json.dumps(self.model_dump(mode="json"), sort_keys=True, separators=(",", ":"))
+        return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+
+def _effect_parameter(on: bool, field: str, value: Any, switch: str) -> None:
+    if on and value is None:
+        raise ValueError(f"{switch} is on but {field} is not given")
+    if not on and value is not None:
+        raise ValueError(f"{field} is given but {switch} is off; remove it or switch the effect on")
+
+
+# Densest regular packing the placement can build (hexagonal close packing, pi/sqrt(18)).
+HCP_FRACTION = 0.7405
+
+
+def _check_fit(scene: Scene) -> None:
+    lx, ly, lz = scene.container.inner_size
+    smallest = min(lx, ly, lz)
+    for i, g in enumerate(scene.particles.groups):
+        if g.max_diameter >= smallest:
+            raise ValueError(
+                f"particles.groups[{i}] diameter {g.max_diameter} does not fit the container "
+                f"(smallest inner size {smallest}); it must be smaller"
+            )
+        if g.positions is not None:
+            r = g.max_diameter / 2
+            for j, (x, y, z) in enumerate(g.positions):
+                x0 = scene.container.excitation.x0
+                if not (x0 - lx / 2 + r <= x <= x0 + lx / 2 - r and -ly / 2 + r <= y <= ly / 2 - r and r <= z <= lz - r):
+                    raise ValueError(
+                        f"particles.groups[{i}].positions[{j}] = {(x, y, z)} is not inside the container "
+                        f"(x in [{x0 - lx / 2 + r:g}, {x0 + lx / 2 - r:g}], y in [{-ly / 2 + r:g}, {ly / 2 - r:g}], z in [{r:g}, {lz - r:g}])"
+                    )
+    if scene.fill_fraction > HCP_FRACTION:
+        raise ValueError(
+            f"particles occupy {scene.fill_fraction:.3f} of the container volume; "
+            f"spheres cannot fill more than {HCP_FRACTION} (close packing)"
+        )
+
+
+# Loading -------------------------------------------------------------------------------
+
+def _format_errors(err: ValidationError, source: str) -> str:
+    lines = [f"invalid scene {source}:"]
+    for e in err.errors():
+        loc = ".".join(str(p) for p in e["loc"]) or "(scene)"
+        msg = e["msg"].removeprefix("Value error, ")
+        got = e.get("input")
+        shown = "" if isinstance(got, dict) or e["type"] in ("value_error", "missing") else f" (got {got!r})"
+        lines.append(f"  {loc}: {msg}{shown}")
+    return "\n".join(lines)
+
+
+def scene_from_dict(data: dict, *, source: str = "<dict>", materials_path: Path | None = None) -> Scene:
+    """A validated Scene from plain data; raises SceneError naming every bad field."""
+    lib = matlib.library(materials_path)
+    try:
+        return Scene.model_validate(data, context={"materials": lib})
+    except ValidationError as err:
+        raise SceneError(_format_errors(err, source)) from None
+
+
+def load_scene(path: str | Path, overrides: dict | None = None) -> Scene:
+    """Read a scene YAML (materials by name from the nearest config/materials.yaml), with
+    optional nested overrides (as a study table applies them)."""
+    path = Path(path)
+    try:
+        data = yaml.safe_load(path.read_text())
+    except OSError as err:
+        raise SceneError(f"cannot read scene {path}: {err.strerror}") from None
+    if not isinstance(data, dict):
+        raise SceneError(f"invalid scene {path}: the top level must be a mapping")
+    if overrides:
+        data = deep_merge(data, overrides)
+    return scene_from_dict(data, source=str(path), materials_path=matlib.find_library(path.parent))
+
+
+def deep_merge(base: dict, extra: dict) -> dict:
+    """`base` with `extra` merged in, nested mappings merged key by key; dotted keys
+    (`particles.count`) are expanded first."""
+    out = dict(base)
+    for key, value in extra.items():
+        if "." in key:
+            head, rest = key.split(".", 1)
+            value, key = {rest: value}, head
+        if isinstance(value, dict) and isinstance(out.get(key), dict):
+            out[key] = deep_merge(out[key], value)
+        else:
+            out[key] = value
+    return out
+
+
+def dump_scene(scene: Scene, path: Path) -> None:
+    """Write the validated scene (materials inlined) as YAML: the exact input of a run."""
+    path.write_text(yaml.safe_dump(scene.model_dump(mode="json", exclude_none=True), sort_keys=False))

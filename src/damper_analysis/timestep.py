@@ -1,0 +1,206 @@
+"""Derived numbers of a scene: contact time scales, the stable time step, mass ratio, fill.
+
+Hertz-Mindlin effective properties follow LIGGGHTS 3.8 (`normal_model_hertz.h`):
+Y* = 1/((1-nu_i^2)/E_i + (1-nu_j^2)/E_j), G* = 1/(2(2-nu_i)(1+nu_i)/E_i + 2(2-nu_j)(1+nu_j)/E_j),
+R* = r_i r_j/(r_i+r_j), m* = m_i m_j/(m_i+m_j); a wall has r, m -> infinity.
+
+The critical (stability) step is the paper's eq. (8), dt <= 2 sqrt(m/k) (sqrt(1+xi^2) - xi),
+the velocity-Verlet limit of a damped linear oscillator, with the Hertz tangent stiffness
+k = dF/d(delta) = 2 Y* sqrt(R* delta) at the largest expected overlap. With friction the
+tangential mode is checked too: k_t = 8 G* sqrt(R* delta) acting on the tangential
+effective mass 2/7 m* (translation plus rolling of solid spheres), which is the stiffer mode.
+The damping ratio of the law is xi = sqrt(5/6) |beta|, beta = ln e / sqrt(ln^2 e + pi^2).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass
+
+from . import GRAVITY
+from .materials import Material
+from .scene import Scene, SceneError
+
+INF = math.inf
+
+
+@dataclass(frozen=True)
+class Pair:
+    """Effective Hertz-Mindlin properties of one contact type."""
+
+    label: str
+    Y: float
+    G: float
+    R: float
+    m: float
+
+
+def pair(label: str, mi: Material, ri: float, mj: Material, rj: float = INF) -> Pair:
+    """Effective properties of sphere i against sphere j (or a wall if rj is infinite)."""
+    Y = 1.0 / ((1 - mi.nu**2) / mi.E + (1 - mj.nu**2) / mj.E)
+    G = 1.0 / (2 * (2 - mi.nu) * (1 + mi.nu) / mi.E + 2 * (2 - mj.nu) * (1 + mj.nu) / mj.E)
+    massi = mi.density * 4 / 3 * math.pi * ri**3
+    if math.isinf(rj):
+        return Pair(label, Y, G, ri, massi)
+    massj = mj.density * 4 / 3 * math.pi * rj**3
+    return Pair(label, Y, G, ri * rj / (ri + rj), massi * massj / (massi + massj))
+
+
+def law_beta(e: float) -> float:
+    """beta = ln e / sqrt(ln^2 e + pi^2) (<= 0), the damping factor of LIGGGHTS' Hertz law."""
+    if e >= 1.0:
+        return 0.0
+    le = math.log(e)
+    return le / math.sqrt(le * le + math.pi**2)
+
+
+def rayleigh_time(mat: Material, r: float) -> float:
+    """Rayleigh-wave transit time of a sphere, pi r sqrt(rho/G) / (0.1631 nu + 0.8766)
+    (Li, Xu & Thornton 2005); the customary DEM time scale."""
+    return math.pi * r * math.sqrt(mat.density / mat.G) / (0.1631 * mat.nu + 0.8766)
+
+
+def hertz_max_overlap(p: Pair, v: float) -> float:
+    """Elastic Hertz impact at relative speed v: delta_max = (15 m* v^2 / (16 Y* sqrt(R*)))^(2/5)."""
+    return (15 * p.m * v * v / (16 * p.Y * math.sqrt(p.R))) ** 0.4
+
+
+def hertz_contact_time(p: Pair, v: float) -> float:
+    """Elastic Hertz contact duration, 2.868 (m*^2 / (R* Y*^2 v))^(1/5) (Johnson 1985, 11.24)."""
+    return 2.868 * (p.m * p.m / (p.R * p.Y * p.Y * v)) ** 0.2
+
+
+def eq8_step(m: float, k: float, xi: float) -> float:
+    """The paper's eq. (8): 2 sqrt(m/k) (sqrt(1 + xi^2) - xi)."""
+    return 2 * math.sqrt(m / k) * (math.sqrt(1 + xi * xi) - xi)
+
+
+@dataclass(frozen=True)
+class Derived:
+    """Everything `damper check` prints; all in SI."""
+
+    n_particles: int
+    particle_mass: float
+    box_mass: float | None
+    mass_ratio: float | None
+    fill_fraction: float
+    natural_frequency: float | None
+    max_impact_speed: float
+    rayleigh_time: float
+    contact_time: float
+    max_overlap: float
+    max_overlap_ratio: float
+    critical_step_normal: float
+    critical_step_tangential: float | None
+    critical_step: float
+    timestep: float
+    timestep_fraction: float
+    steps_per_contact: float
+    steps: int
+    settle_steps: int
+    limiting_pair: str
+
+    def as_dict(self) -> dict:
+        return asdict(self)
+
+
+def expected_impact_speed(scene: Scene) -> float:
+    """Largest relative impact speed to size the contact stiffness: twice the box's peak
+    speed (a particle meeting a wall head-on) plus a fall through the box height, or twice
+    the largest given particle speed; `numerics.max_impact_speed` overrides."""
+    if scene.numerics.max_impact_speed is not None:
+        return scene.numerics.max_impact_speed
+    c, ex = scene.container, scene.container.excitation
+    lz = c.inner_size[2]
+    fall = math.sqrt(2 * GRAVITY * lz) if scene.effects.gravity else 0.0
+    if ex.kind == "free_decay":
+        omega = math.sqrt(c.stiffness / c.mass)
+        box = omega * abs(ex.x0) + abs(ex.v0)
+    elif ex.kind == "harmonic":
+        box = 2 * math.pi * ex.frequency * ex.amplitude
+    else:
+        box = 0.0
+    given = 0.0
+    for g in scene.particles.groups:
+        for v in g.velocities or []:
+            given = max(given, math.sqrt(sum(x * x for x in v)))
+    return max(2 * box + fall, 2 * given, 1e-3)
+
+
+def contact_pairs(scene: Scene) -> list[Pair]:
+    """The contact types of a scene: each group with the wall and with every group, at the
+    group's smallest diameter (the stiffest, lightest contact)."""
+    groups = scene.particles.groups
+    wall = scene.container.wall_material
+    pairs = []
+    for i, g in enumerate(groups):
+        ri = g.min_diameter / 2
+        pairs.append(pair(f"group {i} - wall", g.material, ri, wall))
+        for j in range(i, len(groups)):
+            rj = groups[j].min_diameter / 2
+            pairs.append(pair(f"group {i} - group {j}", g.material, ri, groups[j].material, rj))
+    return pairs
+
+
+def derived(scene: Scene) -> Derived:
+    """The derived numbers of a scene, with the time step resolved (not yet checked)."""
+    v = expected_impact_speed(scene)
+    e = min(scene.contact.restitution.particle_particle, scene.contact.restitution.particle_wall)
+    xi = math.sqrt(5 / 6) * abs(law_beta(e))
+    crit_n, crit_t, tc, dmax, dratio, limiting = INF, None, INF, 0.0, 0.0, ""
+    for p in contact_pairs(scene):
+        d = hertz_max_overlap(p, v)
+        k = 2 * p.Y * math.sqrt(p.R * d)
+        step = eq8_step(p.m, k, xi)
+        if step < crit_n:
+            crit_n, limiting = step, p.label + " (normal)"
+        if scene.effects.friction:
+            st = eq8_step(2 / 7 * p.m, 8 * p.G * math.sqrt(p.R * d), xi)
+            crit_t = st if crit_t is None else min(crit_t, st)
+        tc = min(tc, hertz_contact_time(p, v))
+        dmax = max(dmax, d)
+        r_small = p.R if "wall" in p.label else 2 * p.R
+        dratio = max(dratio, d / r_small)
+    crit = crit_n if crit_t is None else min(crit_n, crit_t)
+    if crit_t is not None and crit_t < crit_n:
+        limiting = limiting.replace("(normal)", "(tangential)")
+    num = scene.numerics
+    dt = num.timestep if num.timestep is not None else num.timestep_fraction * crit
+    rayleigh = min(rayleigh_time(g.material, g.min_diameter / 2) for g in scene.particles.groups)
+    c = scene.container
+    fn = math.sqrt(c.stiffness / c.mass) / (2 * math.pi) if c.excitation.kind == "free_decay" else None
+    return Derived(
+        n_particles=scene.particles.count,
+        particle_mass=scene.particles.total_mass,
+        box_mass=c.mass,
+        mass_ratio=scene.mass_ratio,
+        fill_fraction=scene.fill_fraction,
+        natural_frequency=fn,
+        max_impact_speed=v,
+        rayleigh_time=rayleigh,
+        contact_time=tc,
+        max_overlap=dmax,
+        max_overlap_ratio=dratio,
+        critical_step_normal=crit_n,
+        critical_step_tangential=crit_t,
+        critical_step=crit,
+        timestep=dt,
+        timestep_fraction=dt / crit,
+        steps_per_contact=tc / dt,
+        steps=int(round(num.duration / dt)),
+        settle_steps=int(round(num.settling_time / dt)) if num.settling_time else 0,
+        limiting_pair=limiting,
+    )
+
+
+def stable_derived(scene: Scene) -> Derived:
+    """`derived(scene)`, refusing a step above the stability limit unless the scene says
+    `numerics.allow_unstable_timestep: true` (then the run itself must detect blow-up)."""
+    d = derived(scene)
+    if d.timestep > d.critical_step and not scene.numerics.allow_unstable_timestep:
+        raise SceneError(
+            f"numerics.timestep {d.timestep:.3e} s is above the stability limit {d.critical_step:.3e} s "
+            f"(eq. 8 for {d.limiting_pair} at overlap {d.max_overlap:.3e} m, impact speed "
+            f"{d.max_impact_speed:.3g} m/s); use timestep <= {d.critical_step:.3e} s or timestep_fraction <= 1"
+        )
+    return d

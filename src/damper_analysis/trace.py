@@ -1,0 +1,114 @@
+"""The standard trace: one table per run (SI units) plus a JSON sidecar.
+
+`trace.csv` has one row per output time. Columns (a column an engine or scene cannot
+produce is absent, never filled with zeros):
+
+    t, box_x, box_v                      time since release, box displacement and velocity
+    e_box_kin, e_spring                  box kinetic and spring energy (free box only)
+    e_part_kin, e_part_rot, e_part_pot   particle translational, rotational, gravitational
+    e_contact                            elastic energy stored in contacts
+    e_diss_damper                        cumulative box-damper dissipation
+    e_diss_normal, e_diss_tangential     cumulative normal / tangential viscous dissipation
+    e_diss_friction, e_diss_rolling      cumulative Coulomb-slip / rolling dissipation
+    e_diss_pp, e_diss_pw                 contact dissipation split particle-particle / -wall
+    e_diss_total                         all dissipation, including the damper
+    e_input                              cumulative work input of a prescribed motion
+    max_overlap_ratio                    largest overlap / radius since the previous row
+
+Extensions to DESIGN.md's list: e_diss_friction and e_diss_rolling (YADE and the
+reference solver report Coulomb slip apart from tangential damping), e_diss_pp/e_diss_pw
+and max_overlap_ratio (stability). The sidecar `trace.json` holds engine, engine_version,
+scene name and hash, dt, steps, wall_seconds, warnings and the per-engine parameter
+mappings. Both files are written to temporary names and renamed only when complete, the
+sidecar last, so a trace without its sidecar is never a result.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+TABLE = "trace.csv"
+SIDECAR = "trace.json"
+
+COLUMNS = [
+    "t", "box_x", "box_v", "e_box_kin", "e_spring", "e_part_kin", "e_part_rot", "e_part_pot",
+    "e_contact", "e_diss_damper", "e_diss_normal", "e_diss_tangential", "e_diss_friction",
+    "e_diss_rolling", "e_diss_pp", "e_diss_pw", "e_diss_total", "e_input", "max_overlap_ratio",
+]
+STORED = ["e_box_kin", "e_spring", "e_part_kin", "e_part_rot", "e_part_pot", "e_contact"]
+MECHANISMS = ["e_diss_damper", "e_diss_normal", "e_diss_tangential", "e_diss_friction", "e_diss_rolling"]
+REQUIRED_META = ["engine", "engine_version", "scene", "scene_hash", "dt", "steps", "wall_seconds", "warnings"]
+
+
+@dataclass
+class Trace:
+    """A run's table and sidecar."""
+
+    table: pd.DataFrame
+    meta: dict = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        unknown = [c for c in self.table.columns if c not in COLUMNS]
+        if unknown:
+            raise ValueError(f"trace columns {unknown} are not standard; allowed: {COLUMNS}")
+        self.table = self.table[[c for c in COLUMNS if c in self.table.columns]]
+
+    def has(self, column: str) -> bool:
+        return column in self.table.columns
+
+    def mechanical_energy(self) -> np.ndarray:
+        """Sum of the stored energies the trace has."""
+        return self.table[[c for c in STORED if self.has(c)]].sum(axis=1).to_numpy()
+
+    def balance_residual(self) -> np.ndarray:
+        """E_mech(t) + dissipated(t) - input(t) - E_mech(0), J (zero for an exact run)."""
+        e = self.mechanical_energy()
+        diss = self.table["e_diss_total"].to_numpy() if self.has("e_diss_total") else 0.0
+        work = self.table["e_input"].to_numpy() if self.has("e_input") else 0.0
+        return e + diss - work - e[0]
+
+
+def write_trace(outdir: Path, trace: Trace) -> Path:
+    """Write trace.csv and trace.json atomically into outdir; returns the table path."""
+    outdir = Path(outdir)
+    outdir.mkdir(parents=True, exist_ok=True)
+    missing = [k for k in REQUIRED_META if k not in trace.meta]
+    if missing:
+        raise ValueError(f"trace sidecar lacks {missing}")
+    for name in (SIDECAR, TABLE):  # an old result must not survive a new partial write
+        (outdir / name).unlink(missing_ok=True)
+    table_tmp = outdir / (TABLE + ".part")
+    trace.table.to_csv(table_tmp, index=False, float_format="%.17g")
+    os.replace(table_tmp, outdir / TABLE)
+    meta = dict(trace.meta, columns=list(trace.table.columns), rows=len(trace.table))
+    side_tmp = outdir / (SIDECAR + ".part")
+    side_tmp.write_text(json.dumps(meta, indent=2, sort_keys=True, default=_jsonable))
+    os.replace(side_tmp, outdir / SIDECAR)
+    return outdir / TABLE
+
+
+def read_trace(outdir: Path) -> Trace:
+    """The trace of a finished run; a table without its sidecar is not a finished run."""
+    outdir = Path(outdir)
+    if not (outdir / SIDECAR).is_file():
+        raise FileNotFoundError(f"no finished run in {outdir} (no {SIDECAR})")
+    meta = json.loads((outdir / SIDECAR).read_text())
+    return Trace(pd.read_csv(outdir / TABLE), meta)
+
+
+def _jsonable(value):
+    if isinstance(value, (np.integer,)):
+        return int(value)
+    if isinstance(value, (np.floating,)):
+        return float(value)
+    if isinstance(value, np.ndarray):
+        return value.tolist()
+    if isinstance(value, Path):
+        return str(value)
+    raise TypeError(f"not JSON serialisable: {type(value)}")
