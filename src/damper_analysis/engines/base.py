@@ -41,3 +41,28 @@ class Engine(ABC):
 
     def version(self) -> str:
         return "unknown"
+
+
+def sidecar(scene: Scene, *, engine: str, version: str, dt: float, steps: int,
+            wall_seconds: float, warnings: list[str], mappings: dict | None = None, **extra) -> dict:
+    """The JSON sidecar every engine writes beside its trace."""
+    return {
+        "engine": engine,
+        "engine_version": version,
+        "scene": scene.name,
+        "scene_hash": scene.digest(),
+        "dt": dt,
+        "steps": steps,
+        "wall_seconds": wall_seconds,
+        "warnings": list(warnings),
+        "mappings": mappings or {},
+        **extra,
+    }
+
+
+def clear_result(outdir: Path) -> None:
+    """Remove a previous run's trace, so a failed rerun cannot leave it looking current."""
+    from ..trace import SIDECAR, TABLE
+
+    for name in (SIDECAR, TABLE):
+        (Path(outdir) / name).unlink(missing_ok=True)

@@ -1,0 +1,53 @@
+"""Running an external engine: output to a log file, failures quoted with the log's path."""
+
+from __future__ import annotations
+
+import subprocess
+import time
+from collections.abc import Callable, Sequence
+from pathlib import Path
+
+from .base import EngineError
+
+
+def last_error_line(log: Path, markers: Sequence[str]) -> str | None:
+    """The last line of the log that contains one of the markers (an engine's error line)."""
+    if not log.is_file():
+        return None
+    found = None
+    for line in log.read_text(errors="replace").splitlines():
+        if any(m in line for m in markers):
+            found = line.strip()
+    return found
+
+
+def run_logged(cmd: Sequence[str], *, cwd: Path, log: Path, markers: Sequence[str],
+               timeout: float | None = None, env: dict | None = None,
+               on_line: Callable[[str], None] | None = None) -> float:
+    """Run cmd in cwd with stdout+stderr to log; returns wall-clock seconds.
+
+    Raises EngineError quoting the engine's last error line (found by `markers`) and naming
+    the log, if the process fails, times out, or prints an error line."""
+    start = time.perf_counter()
+    with open(log, "w") as out:
+        try:
+            proc = subprocess.Popen(list(cmd), cwd=cwd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                                    text=True, env=env, bufsize=1)
+        except OSError as err:
+            raise EngineError(f"cannot start {cmd[0]}: {err.strerror}", log) from None
+        assert proc.stdout is not None
+        for line in proc.stdout:
+            out.write(line)
+            if on_line is not None:
+                on_line(line)
+            if timeout is not None and time.perf_counter() - start > timeout:
+                proc.kill()
+                break
+        code = proc.wait()
+    seconds = time.perf_counter() - start
+    quoted = last_error_line(log, markers)
+    if timeout is not None and seconds > timeout:
+        raise EngineError(f"{cmd[0]} timed out after {seconds:.0f} s", log)
+    if code != 0 or quoted:
+        raise EngineError(f"{cmd[0]} failed (exit code {code}): {quoted or 'no error line in the log'}", log)
+    return seconds
