@@ -1,0 +1,163 @@
+"""Metrics computed from a standard trace only, so every engine is judged by the same code.
+
+- decay time: the envelope of |box_x| (its successive peaks, linearly interpolated) falls
+  below `threshold` x the initial amplitude and stays there; NaN if it never does within
+  the run. The default threshold and its rationale are in config/metrics.yaml.
+- logarithmic decrement per cycle between successive half-cycle peaks,
+  delta = 2 ln(A_i / A_i+1), and the equivalent viscous damping ratio
+  zeta = delta / sqrt(4 pi^2 + delta^2) (e.g. Inman, Engineering Vibration, 1.8), each at
+  the mean amplitude of the two peaks: damping versus amplitude.
+- dissipated energy by mechanism (the e_diss_* columns the trace has), and the dissipation
+  after the first 3 periods (period from the zero crossings of box_x).
+- the energy-balance residual max |E_mech + E_diss - W_in - E_mech(0)| over the run,
+  relative to the initial energy plus work input.
+- harmonic forcing: energy dissipated per cycle over the last whole cycles, and the loss
+  factor eta = W_cycle / (2 pi E_ref) with E_ref = 1/2 m_fill (2 pi f A)^2, the kinetic
+  energy of the fill moving rigidly with the box (stated reference, not a standard one).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+from .materials import REPO_ROOT
+from .trace import MECHANISMS, Trace
+
+METRICS_FILE = "metrics.json"
+CONFIG = REPO_ROOT / "config" / "metrics.yaml"
+
+
+def default_threshold() -> float:
+    return float(yaml.safe_load(CONFIG.read_text())["decay_threshold"])
+
+
+def peaks(t: np.ndarray, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Times and heights of the half-cycle peaks: max |x| between successive zero crossings
+    (the first half cycle starts at t = 0, so its peak is the initial amplitude). Ripples
+    from particle impacts inside a half cycle are not peaks."""
+    a = np.abs(x)
+    if len(a) == 0:
+        return t[:0], a
+    edges = np.flatnonzero(np.signbit(x[1:]) != np.signbit(x[:-1])) + 1
+    bounds = np.concatenate([[0], edges, [len(a)]])
+    idx = np.array([lo + int(np.argmax(a[lo:hi])) for lo, hi in zip(bounds[:-1], bounds[1:]) if hi > lo])
+    return t[idx], a[idx]
+
+
+def decay_time(t: np.ndarray, x: np.ndarray, threshold: float) -> float:
+    """Time at which the peak envelope of |x| drops below threshold x |x(0)| for good;
+    NaN if the run ends before it does."""
+    tp, ap = peaks(t, x)
+    if len(ap) == 0 or ap[0] == 0:
+        return math.nan
+    limit = threshold * ap[0]
+    last = np.flatnonzero(ap >= limit)[-1]
+    if last == len(ap) - 1:
+        # The last half cycle is still above: decayed only as a creeping (overdamped) tail
+        # that ends below the limit; then the decay time is when it last crossed.
+        if abs(x[-1]) >= limit:
+            return math.nan
+        return float(t[np.flatnonzero(np.abs(x) >= limit)[-1]])
+    # Linear interpolation of the envelope between the last peak above and the next one.
+    t0, t1, a0, a1 = tp[last], tp[last + 1], ap[last], ap[last + 1]
+    return float(t0 + (a0 - limit) / (a0 - a1) * (t1 - t0))
+
+
+def decrement_vs_amplitude(t: np.ndarray, x: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(amplitude, log decrement per cycle, equivalent damping ratio) between half-cycle peaks."""
+    _, ap = peaks(t, x)
+    ap = ap[ap > 0]
+    if len(ap) < 2:
+        return np.array([]), np.array([]), np.array([])
+    delta = 2 * np.log(ap[:-1] / ap[1:])
+    zeta = delta / np.sqrt(4 * math.pi**2 + delta**2)
+    return 0.5 * (ap[:-1] + ap[1:]), delta, zeta
+
+
+def period(t: np.ndarray, x: np.ndarray) -> float:
+    """Mean period from the zero crossings of x (NaN with fewer than two crossings)."""
+    s = np.signbit(x)
+    cross = np.flatnonzero(s[1:] != s[:-1])
+    if len(cross) < 2:
+        return math.nan
+    # interpolated crossing times
+    tc = t[cross] - x[cross] * (t[cross + 1] - t[cross]) / (x[cross + 1] - x[cross])
+    return float(2 * np.mean(np.diff(tc)))
+
+
+def compute_metrics(trace: Trace, threshold: float | None = None, *, fill_mass: float | None = None,
+                    forcing: dict | None = None) -> dict:
+    """All metrics of one trace, as plain JSON-able values."""
+    threshold = default_threshold() if threshold is None else threshold
+    tab = trace.table
+    t, x = tab["t"].to_numpy(), tab["box_x"].to_numpy()
+    e_mech = trace.mechanical_energy()
+    e0 = float(e_mech[0])
+    work = float(tab["e_input"].iloc[-1]) if trace.has("e_input") else 0.0
+    scale = max(e0 + work, 1e-300)
+    residual = trace.balance_residual()
+    amp, delta, zeta = decrement_vs_amplitude(t, x)
+    T = period(t, x)
+    out = {
+        "engine": trace.meta.get("engine"),
+        "scene": trace.meta.get("scene"),
+        "scene_hash": trace.meta.get("scene_hash"),
+        "duration": float(t[-1]),
+        "threshold": threshold,
+        "initial_amplitude": float(abs(x[0])),
+        "decay_time": decay_time(t, x, threshold),
+        "period": T,
+        "energy_initial": e0,
+        "energy_final": float(e_mech[-1]),
+        "work_input": work,
+        "e_diss_total": float(tab["e_diss_total"].iloc[-1]) if trace.has("e_diss_total") else math.nan,
+        "dissipation": {c.removeprefix("e_diss_"): float(tab[c].iloc[-1])
+                        for c in [*MECHANISMS, "e_diss_pp", "e_diss_pw"] if trace.has(c)},
+        "e_diss_3periods": _value_at(t, tab["e_diss_total"].to_numpy(), 3 * T) if trace.has("e_diss_total") and math.isfinite(T) else math.nan,
+        "balance_residual_max": float(np.max(np.abs(residual)) / scale),
+        "max_overlap_ratio": float(tab["max_overlap_ratio"].max()) if trace.has("max_overlap_ratio") else math.nan,
+        "amplitude": amp.tolist(),
+        "log_decrement": delta.tolist(),
+        "damping_ratio": zeta.tolist(),
+        "wall_seconds": trace.meta.get("wall_seconds"),
+        "steps": trace.meta.get("steps"),
+        "dt": trace.meta.get("dt"),
+    }
+    if forcing is not None and trace.has("e_input"):
+        out.update(_forced(t, tab, forcing, fill_mass))
+    return out
+
+
+def _value_at(t: np.ndarray, y: np.ndarray, when: float) -> float:
+    return float(np.interp(when, t, y)) if when <= t[-1] else math.nan
+
+
+def _forced(t, tab, forcing: dict, fill_mass: float | None) -> dict:
+    f, A = forcing["frequency"], forcing["amplitude"]
+    T = 1.0 / f
+    n = int(t[-1] // T)
+    if n < 2:
+        return {"energy_per_cycle": math.nan, "loss_factor": math.nan}
+    # last whole cycles, skipping the first (transient) one
+    t_end, t_start = n * T, T
+    d = tab["e_diss_total"].to_numpy()
+    w = (_value_at(t, d, t_end) - _value_at(t, d, t_start)) / (n - 1)
+    e_ref = 0.5 * (fill_mass or math.nan) * (2 * math.pi * f * A) ** 2
+    return {"energy_per_cycle": w, "loss_factor": w / (2 * math.pi * e_ref)}
+
+
+def write_metrics(outdir: Path, metrics: dict) -> Path:
+    path = Path(outdir) / METRICS_FILE
+    tmp = path.with_suffix(".part")
+    tmp.write_text(json.dumps(metrics, indent=2, sort_keys=True, allow_nan=True))
+    tmp.replace(path)
+    return path
+
+
+def read_metrics(outdir: Path) -> dict:
+    return json.loads((Path(outdir) / METRICS_FILE).read_text())
