@@ -406,13 +406,15 @@ def load_scene(path: str | Path, overrides: dict | None = None) -> Scene:
 
 def deep_merge(base: dict, extra: dict) -> dict:
     """`base` with `extra` merged in, nested mappings merged key by key; dotted keys
-    (`particles.count`) are expanded first."""
+    (`particles.count`) are expanded first, and a None value removes the key."""
     out = dict(base)
     for key, value in extra.items():
         if "." in key:
             head, rest = key.split(".", 1)
             value, key = {rest: value}, head
-        if isinstance(value, dict) and isinstance(out.get(key), dict):
+        if value is None:
+            out.pop(key, None)
+        elif isinstance(value, dict) and isinstance(out.get(key), dict):
             out[key] = deep_merge(out[key], value)
         else:
             out[key] = value

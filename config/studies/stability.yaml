@@ -1,0 +1,64 @@
+# Hard cases that must stay numerically stable (issue 6). Each case is the baseline scene
+# with overrides; `ci` gives the shortened run used in the test suite (tests/stability),
+# the pipeline's stability target runs the full `numerics`. SI units.
+# Every case must show: no NaN, no particle outside the box, max overlap / radius below
+# `max_overlap_ratio`, total energy never above E0 + work input (+ tolerance), and the
+# energy-balance residual below `balance_tolerance` of E0 + work input.
+base_scene: config/scenes/baseline.yaml
+defaults:
+  max_overlap_ratio: 0.05   # 5 % of the radius: beyond that Hertz's small-strain theory no longer holds
+  balance_tolerance: 1.0e-3 # the reference solver's tallies are exact to O(dt^2)
+  ci: {numerics.duration: 0.03, numerics.settling_time: 0.05}
+cases:
+  ceramic_small_stiff:
+    why: "the stiffest and lightest spheres (ceramic, 4 mm) set the smallest critical step"
+    overrides: {particles.material: ceramic}
+  polyacrylic_soft:
+    why: "the softest material, the largest overlaps"
+    overrides: {particles.material: polyacrylic_resin}
+  lead_heavy:
+    why: "the heaviest fill (mass ratio 26 %), strongest two-way coupling"
+    overrides: {particles.material: lead}
+  mixed_materials:
+    why: "four materials in one box, every cross pair of moduli and masses"
+    overrides:
+      particles:
+        material: null  # null removes the baseline's single-group keys
+        diameter: null
+        count: null
+        seed: 3
+        groups:
+          - {material: steel_45Mn2, diameter: 0.004, count: 20}
+          - {material: ceramic, diameter: 0.004, count: 20}
+          - {material: lead, diameter: 0.004, count: 20}
+          - {material: polyacrylic_resin, diameter: 0.004, count: 20}
+  violent_forcing_20g:
+    why: "prescribed box motion of 20 g acceleration amplitude (A = 12.4 mm at 20 Hz)"
+    overrides:
+      container: {mass: null, stiffness: null, damper: null,
+                  excitation: {kind: harmonic, amplitude: 0.0124, frequency: 20.0,
+                               initial_displacement: null}}
+      effects: {damper: false}
+    ci: {numerics.duration: 0.03, numerics.settling_time: 0.05}
+  large_amplitude:
+    why: "15 mm release, three times the baseline (peak box speed 0.95 m/s)"
+    overrides: {container.excitation.initial_displacement: 0.012}
+  dense_fill:
+    why: "400 spheres, 58 % of the box volume, near the lattice limit: sustained contacts"
+    overrides: {particles.count: 400}
+    ci: {numerics.duration: 0.01, numerics.settling_time: 0.03}
+  ten_thousand:
+    why: "10,000 spheres in a larger box (fill 10 %), the neighbour search at scale"
+    overrides: {particles.count: 10000, container.inner_size: [0.15, 0.12, 0.12], container.mass: 1.0, container.stiffness: 4000.0, container.damper: 0.6}
+    ci: {numerics.duration: 0.002, numerics.settling_time: 0.002}
+    engines: [reference]
+  step_near_limit:
+    why: "a time step at 0.9 of the stability limit"
+    overrides: {numerics.timestep_fraction: 0.9}
+    balance_tolerance: 2.0e-2  # accurate to O(dt^2) only: few steps per contact at 0.9
+  long_conservative:
+    why: "e = 1, mu = 0, no damper over a long run; energy drift must stay bounded"
+    scene: config/scenes/conservative.yaml
+    overrides: {numerics.duration: 0.5}
+    ci: {numerics.duration: 0.2}
+    balance_tolerance: 1.0e-4
