@@ -1,0 +1,141 @@
+"""The contact law, one small function per effect (all ``@njit``, pure, scalars in/out).
+
+Sources (LIGGGHTS-PUBLIC 3.8):
+- effective properties: ``MODEL_PARAMS::createYeff/createGeff`` (``contact_model_constants``
+  / ``global_properties.cpp``), ``pair_gran_base.h`` (meff = mi mj/(mi+mj)),
+  ``fix_wall_gran.cpp`` / ``granular_wall.h`` (wall: reff = r_i, meff = m_i).
+- geometry and relative velocity at the contact: ``surface_model_default.h``.
+- normal force: ``normal_model_hertz.h`` (limitForce off, tangential_damping on).
+- tangential force: ``tangential_model_history.h``.
+- rolling torque: ``rolling_model_cdt.h``.
+
+Conventions (as LIGGGHTS): ``en`` is the unit normal pointing from j (or the wall) to i;
+``vn = (v_i - v_j) . en`` is negative while approaching; forces returned are those on i.
+"""
+from __future__ import annotations
+
+import math
+
+from numba import njit
+
+SQRT_FIVE_SIXTHS = 0.91287092917527685576161630466800355658790782499663875
+
+
+@njit(cache=True)
+def effective_moduli(a_i, a_j, b_i, b_j):
+    """Yeff = 1/((1-nu_i^2)/E_i + (1-nu_j^2)/E_j),  Geff = 1/(2(2-nu_i)(1+nu_i)/E_i + ...).
+
+    ``a = (1-nu^2)/E`` and ``b = 2(2-nu)(1+nu)/E`` are precomputed per body.
+    """
+    return 1.0 / (a_i + a_j), 1.0 / (b_i + b_j)
+
+
+@njit(cache=True)
+def hertz_normal(yeff, reff, meff, beta, delta, vn):
+    """Hertz normal force with the LIGGGHTS delta^(1/4)-weighted dashpot.
+
+    sqrtval = sqrt(reff delta);  Sn = 2 Yeff sqrtval;  kn = 4/3 Yeff sqrtval
+    gamman = -2 sqrt(5/6) beta sqrt(Sn meff)   (beta = ln e / sqrt(ln^2 e + pi^2) <= 0)
+    Fn = kn delta - gamman vn                  (not clipped at zero: limitForce off)
+
+    Returns (fn_elastic, fn_damping, kn, elastic_energy) with
+    elastic_energy = integral of kn delta d(delta) = 2/5 kn delta^2 = 8/15 Yeff sqrt(reff) delta^(5/2).
+    """
+    sqrtval = math.sqrt(reff * delta)
+    sn = 2.0 * yeff * sqrtval
+    kn = 4.0 / 3.0 * yeff * sqrtval
+    gamman = -2.0 * SQRT_FIVE_SIXTHS * beta * math.sqrt(sn * meff)
+    fn_el = kn * delta
+    fn_damp = -gamman * vn
+    return fn_el, fn_damp, kn, 0.4 * fn_el * delta
+
+
+@njit(cache=True)
+def mindlin_tangential_coefficients(geff, reff, meff, beta, delta):
+    """kt = St = 8 Geff sqrt(reff delta);  gammat = -2 sqrt(5/6) beta sqrt(St meff)."""
+    st = 8.0 * geff * math.sqrt(reff * delta)
+    gammat = -2.0 * SQRT_FIVE_SIXTHS * beta * math.sqrt(st * meff)
+    return st, gammat
+
+
+@njit(cache=True)
+def tangential_history(s1, s2, s3, vt1, vt2, vt3, en1, en2, en3, kt, gammat, mu, fn, dt_shear):
+    """LIGGGHTS ``tangential_model_history``: an incremental tangential spring with Coulomb cap.
+
+    shear += vt dt, then its normal component is removed (the history is projected onto
+    the current tangent plane, not rotated).  Ft = -kt shear - gammat vt; if the spring
+    part exceeds mu |Fn| the spring force is scaled down to mu |Fn|, the history is reset to
+    -Ft/kt and the dashpot is dropped for this step (as LIGGGHTS does).
+
+    ``dt_shear`` = 0 evaluates without advancing the history (LIGGGHTS' setup call).
+
+    Returns (s1, s2, s3, fs1, fs2, fs3, fd1, fd2, fd3, slip_energy, stored_energy):
+    the new history, the spring (fs) and dashpot (fd) parts of the force on i, the energy
+    removed by the Coulomb truncation this step, 1/2 kt |shear|^2 stored after it.
+    """
+    if dt_shear > 0.0:
+        s1 += vt1 * dt_shear
+        s2 += vt2 * dt_shear
+        s3 += vt3 * dt_shear
+        rsht = s1 * en1 + s2 * en2 + s3 * en3
+        s1 -= rsht * en1
+        s2 -= rsht * en2
+        s3 -= rsht * en3
+    shrmag2 = s1 * s1 + s2 * s2 + s3 * s3
+    shrmag = math.sqrt(shrmag2)
+    fs1 = -kt * s1
+    fs2 = -kt * s2
+    fs3 = -kt * s3
+    ft_shear = kt * shrmag
+    ft_friction = mu * abs(fn)
+    fd1 = 0.0
+    fd2 = 0.0
+    fd3 = 0.0
+    slip = 0.0
+    if ft_shear > ft_friction:
+        if shrmag != 0.0:
+            ratio = ft_friction / ft_shear
+            fs1 *= ratio
+            fs2 *= ratio
+            fs3 *= ratio
+            s1 = -fs1 / kt
+            s2 = -fs2 / kt
+            s3 = -fs3 / kt
+            # energy the truncation takes out of the spring: 1/2 kt (|s_trial|^2 - |s_new|^2)
+            slip = 0.5 * kt * shrmag2 * (1.0 - ratio * ratio)
+        else:
+            fs1 = 0.0
+            fs2 = 0.0
+            fs3 = 0.0
+    else:
+        fd1 = -gammat * vt1
+        fd2 = -gammat * vt2
+        fd3 = -gammat * vt3
+    stored = 0.5 * kt * (s1 * s1 + s2 * s2 + s3 * s3)
+    return s1, s2, s3, fs1, fs2, fs3, fd1, fd2, fd3, slip, stored
+
+
+@njit(cache=True)
+def rolling_cdt(w1, w2, w3, en1, en2, en3, mur, fn_elastic, arm):
+    """LIGGGHTS ``rolling_model_cdt``: constant directional torque against relative rolling.
+
+    r_torque = mur * (kn delta) * arm * w/|w| with its normal (torsion) part removed;
+    the torque on i is -r_torque (on j +r_torque).  Particle-particle: w = omega_i - omega_j,
+    arm = reff; wall: w = omega_i, arm = r_i - delta/2 (LIGGGHTS' contact radius cr).
+    Note that LIGGGHTS uses the elastic normal force kn delta here, not the total Fn.
+    Returns the torque on i.
+    """
+    wmag = math.sqrt(w1 * w1 + w2 * w2 + w3 * w3)
+    if wmag > 0.0:
+        c = mur * fn_elastic * arm / wmag
+        r1 = c * w1
+        r2 = c * w2
+        r3 = c * w3
+        rn = r1 * en1 + r2 * en2 + r3 * en3
+        return -(r1 - rn * en1), -(r2 - rn * en2), -(r3 - rn * en3)
+    return 0.0, 0.0, 0.0
+
+
+@njit(cache=True)
+def cross(a1, a2, a3, b1, b2, b3):
+    return a2 * b3 - a3 * b2, a3 * b1 - a1 * b3, a1 * b2 - a2 * b1

@@ -1,0 +1,317 @@
+"""Driver: allocate the state, pick the compiled kernel for the scene's effects, run the
+settling stage and the released run, and write the energy trace."""
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import kernels as K
+from .problem import Problem
+
+
+class InstabilityError(RuntimeError):
+    """The run blew up: NaN/inf in the state, a particle outside the box, energy growth,
+    or a contact count that only huge overlaps can produce."""
+
+
+@dataclass
+class Result:
+    columns: dict
+    info: dict
+    particles: dict | None = None
+
+
+def _max_contacts_per_row(radius: np.ndarray) -> int:
+    """Capacity of the per-particle history rows (contacts with higher-index partners).
+
+    Equal spheres touch at most 12 neighbours; a sphere of radius R touched by spheres of
+    radius r has at most ~ 4 pi (R+r)^2 / (pi r^2) * 0.91 neighbours.  Twice that is
+    headroom for the transient overlaps of a run; overflow is detected and reported.
+    """
+    q = float(np.max(radius) / np.min(radius))
+    est = 4.0 * (q + 1.0) ** 2 * 0.91
+    return int(min(256, max(16, math.ceil(1.5 * est))))
+
+
+def _grid(box_size, cell_min):
+    n = [max(1, int(L / cell_min)) for L in box_size]
+    # guard the floor against L/cell_min landing just below an integer
+    n = [k if L / k >= cell_min else max(1, k - 1) for k, L in zip(n, box_size)]
+    return np.array(n, dtype=np.int64), np.array([L / k for L, k in zip(box_size, n)])
+
+
+def simulate(p: Problem, progress=None) -> Result:
+    """Run problem ``p``; ``progress(fraction)`` is called about every 1 % if given."""
+    t_start = time.perf_counter()
+    flags = p.flags
+    n = p.n_particles
+    dt = p.dt
+    free = p.box_motion == "free"
+    harmonic = p.box_motion == "harmonic"
+
+    # ---------------------------------------------------------------- state
+    pos = p.pos.copy()
+    vel = p.vel.copy()
+    omega = p.omega.copy()
+    force = np.zeros((n, 3))
+    torque = np.zeros((n, 3))
+    radius = p.radius.copy()
+    mass = p.mass
+    inv_mass = 1.0 / mass
+    inertia = 0.4 * mass * radius ** 2            # solid spheres (fix nve/sphere INERTIA 0.4)
+    inv_inertia = 1.0 / inertia
+    amat = (1.0 - p.poisson ** 2) / p.youngs
+    bmat = 2.0 * (2.0 - p.poisson) * (1.0 + p.poisson) / p.youngs
+
+    from .restitution import beta_from_coefficient
+
+    prm = np.zeros(K.NPRM)
+    prm[K.P_DT] = dt
+    prm[K.P_LX], prm[K.P_LY], prm[K.P_LZ] = p.box_size
+    prm[K.P_G] = p.gravity or 0.0
+    prm[K.P_BETA_PP] = beta_from_coefficient(p.restitution_pp)
+    prm[K.P_BETA_PW] = beta_from_coefficient(p.restitution_pw)
+    prm[K.P_MU_PP] = p.friction_pp or 0.0
+    prm[K.P_MU_PW] = p.friction_pw or 0.0
+    prm[K.P_MUR_PP] = p.rolling_pp or 0.0
+    prm[K.P_MUR_PW] = p.rolling_pw or 0.0
+    prm[K.P_AW] = (1.0 - p.wall_poisson ** 2) / p.wall_youngs
+    prm[K.P_BW] = 2.0 * (2.0 - p.wall_poisson) * (1.0 + p.wall_poisson) / p.wall_youngs
+    prm[K.P_M] = p.box_mass or 0.0
+    prm[K.P_K] = p.box_stiffness or 0.0
+    prm[K.P_C] = p.box_damper or 0.0
+    prm[K.P_A] = p.harmonic_amplitude or 0.0
+    prm[K.P_OMH] = 2.0 * math.pi * (p.harmonic_frequency or 0.0)
+    prm[K.P_X0] = p.box_x0
+
+    grid, cellsz = _grid(p.box_size, 2.0 * float(np.max(radius)))
+    ncell = int(np.prod(grid))
+    cell_head = np.zeros(ncell + 1, dtype=np.int64)
+    cell_fill = np.zeros(ncell, dtype=np.int64)
+    cell_items = np.zeros(n, dtype=np.int64)
+    pcell = np.zeros(n, dtype=np.int64)
+
+    friction = flags["friction"]
+    maxc = _max_contacts_per_row(radius) if friction else 1
+    nh = n if friction else 1                     # friction off: no history is ever touched
+    h_par = np.zeros((nh, maxc), dtype=np.int64)
+    h_sh = np.zeros((nh, maxc, 3))
+    h_cnt = np.zeros(nh, dtype=np.int64)
+    h_par2 = np.zeros_like(h_par)
+    h_sh2 = np.zeros_like(h_sh)
+    h_cnt2 = np.zeros_like(h_cnt)
+    wsh = np.zeros((nh, 6, 3))
+    catF = np.zeros((K.NCAT, n, 3))
+    catT = np.zeros((K.NCAT, n, 3))
+    catFbox = np.zeros(K.NCAT)
+    acc = np.zeros(K.NACC)
+    st = np.zeros(K.NST)
+    plast = np.zeros(K.NCAT + 2)
+    pnow = np.zeros(K.NCAT + 2)
+    box = np.zeros(K.NBOX)
+
+    setup, run_steps = K.make_stepper(flags["gravity"], friction, flags["rolling"],
+                                      flags["damper"], p.box_motion)
+
+    def do_setup(hold):
+        setup(hold, pos, vel, omega, force, torque, mass, radius, amat, bmat, box, prm, grid,
+              cellsz, cell_head, cell_fill, cell_items, pcell, h_par, h_sh, h_cnt, h_par2, h_sh2,
+              h_cnt2, wsh, catF, catT, catFbox, acc, st, plast)
+
+    def do_steps(k, hold):
+        run_steps(k, hold, pos, vel, omega, force, torque, mass, inv_mass, inv_inertia, radius,
+                  amat, bmat, box, prm, grid, cellsz, cell_head, cell_fill, cell_items, pcell,
+                  h_par, h_sh, h_cnt, h_par2, h_sh2, h_cnt2, wsh, catF, catT, catFbox, acc, st,
+                  plast, pnow)
+        if st[K.S_OVERFLOW]:
+            raise InstabilityError(
+                f"at t={box[K.B_STEP] * dt:.6g} s: a particle has more than {maxc} contacts with "
+                f"higher-index partners; only huge overlaps do that (dt={dt} too large?)")
+
+    def check_finite(stage):
+        if not (np.isfinite(pos).all() and np.isfinite(vel).all() and np.isfinite(omega).all()
+                and np.isfinite(box).all()):
+            bad = int(np.argmax(~(np.isfinite(pos).all(1) & np.isfinite(vel).all(1))))
+            raise InstabilityError(
+                f"NaN/inf in the state at t={box[K.B_STEP] * dt:.6g} s ({stage}), first bad "
+                f"particle {bad}; the time step dt={dt} is probably too large")
+
+    Lx, Ly, Lz = p.box_size
+
+    def outside_box():
+        X = box[K.B_X]
+        return ((pos[:, 0] <= X - Lx / 2) | (pos[:, 0] >= X + Lx / 2)
+                | (pos[:, 1] <= -Ly / 2) | (pos[:, 1] >= Ly / 2)
+                | (pos[:, 2] <= 0.0) | (pos[:, 2] >= Lz))
+
+    def check_escape(stage):
+        out = outside_box()
+        if out.any():
+            i = int(np.argmax(out))
+            raise InstabilityError(
+                f"escape at t={box[K.B_STEP] * dt:.6g} s ({stage}): {int(out.sum())} particle(s) "
+                f"outside the box, e.g. particle {i} at {pos[i].tolist()} with box X={box[K.B_X]:.6g}")
+
+    # ---------------------------------------------------------------- compile / load
+    t_c0 = time.perf_counter()
+    box[K.B_X] = p.box_x0
+    do_setup(p.settle_time is not None)
+    do_steps(0, True)            # triggers compilation (or the disk-cache load) of run_steps
+    compile_seconds = time.perf_counter() - t_c0
+
+    n_settle = int(round(p.settle_time / dt)) if p.settle_time is not None else 0
+    n_run = int(round(p.duration / dt))
+    n_out = max(1, int(round(p.output_interval / dt)))
+    total = n_settle + n_run
+    chunk = max(1, total // 100)
+    done = 0
+
+    def report():
+        if progress is not None:
+            progress(min(1.0, done / total))
+
+    # ---------------------------------------------------------------- settling stage
+    settle_max_ov = 0.0
+    t_s0 = time.perf_counter()
+    if n_settle:
+        k = 0
+        while k < n_settle:
+            m = min(chunk, n_settle - k)
+            do_steps(m, True)
+            k += m
+            done += m
+            check_finite("settling")
+            report()
+        check_escape("end of settling")
+        settle_max_ov = float(st[K.S_MAXOV])
+
+    # ---------------------------------------------------------------- release
+    box[K.B_STEP] = 0.0
+    if free:
+        box[K.B_X] = p.box_x0
+        box[K.B_V] = p.box_v0
+    elif harmonic:
+        box[K.B_X] = 0.0
+        box[K.B_V] = prm[K.P_A] * prm[K.P_OMH]
+    else:
+        box[K.B_X] = p.box_x0
+        box[K.B_V] = 0.0
+    box[K.B_VH] = box[K.B_V]
+    acc[:] = 0.0
+    st[K.S_MAXOV] = 0.0
+    st[K.S_MAXFN] = 0.0
+    do_setup(False)              # forces at t = 0 with the release velocities (as a LIGGGHTS run)
+    et0_pp, et0_pw = float(st[K.S_ET_PP]), float(st[K.S_ET_PW])
+
+    g = p.gravity or 0.0
+    M = p.box_mass or 0.0
+    kbox = p.box_stiffness or 0.0
+    rows: dict[str, list] = {}
+    parts = {"pos": [], "vel": [], "omega": []} if p.record_particles else None
+    run_max_ov = 0.0
+    run_max_fn = 0.0
+    e0 = None
+
+    def record():
+        nonlocal run_max_ov, run_max_fn, e0
+        check_finite("output")
+        check_escape("output")
+        col = {}
+        col["t"] = box[K.B_STEP] * dt
+        col["box_x"] = box[K.B_X]
+        col["box_v"] = box[K.B_V]
+        if free:
+            col["e_box_kin"] = 0.5 * M * box[K.B_V] ** 2
+            col["e_spring"] = 0.5 * kbox * box[K.B_X] ** 2
+        col["e_part_kin"] = 0.5 * float(np.sum(mass * np.einsum("ij,ij->i", vel, vel)))
+        col["e_part_rot"] = 0.5 * float(np.sum(inertia * np.einsum("ij,ij->i", omega, omega)))
+        if flags["gravity"]:
+            col["e_part_pot"] = float(np.sum(mass * g * pos[:, 2]))
+        et_pp, et_pw = float(st[K.S_ET_PP]), float(st[K.S_ET_PW])
+        col["e_contact"] = float(st[K.S_EN]) + et_pp + et_pw
+        if flags["damper"]:
+            col["e_diss_damper"] = acc[K.A_DAMPER]
+        col["e_diss_normal"] = acc[K.C_NDAMP_PP] + acc[K.C_NDAMP_PW]
+        pp = acc[K.C_NDAMP_PP]
+        pw = acc[K.C_NDAMP_PW]
+        if friction:
+            col["e_diss_tangential"] = acc[K.C_TDAMP_PP] + acc[K.C_TDAMP_PW]
+            col["e_diss_friction"] = acc[K.A_SLIP_PP] + acc[K.A_SLIP_PW]
+            # work the tangential springs took from the bodies, less what they store now and
+            # what Coulomb slip removed: the non-conservative rest of the history model
+            spr_pp = acc[K.C_TSPR_PP] - (et_pp - et0_pp)
+            spr_pw = acc[K.C_TSPR_PW] - (et_pw - et0_pw)
+            col["e_diss_history"] = (spr_pp - acc[K.A_SLIP_PP]) + (spr_pw - acc[K.A_SLIP_PW])
+            pp += acc[K.C_TDAMP_PP] + spr_pp
+            pw += acc[K.C_TDAMP_PW] + spr_pw
+        if flags["rolling"]:
+            col["e_diss_rolling"] = acc[K.C_ROLL_PP] + acc[K.C_ROLL_PW]
+            pp += acc[K.C_ROLL_PP]
+            pw += acc[K.C_ROLL_PW]
+        col["e_diss_pp"] = pp
+        col["e_diss_pw"] = pw
+        col["e_diss_total"] = pp + pw + (acc[K.A_DAMPER] if flags["damper"] else 0.0)
+        if harmonic:
+            col["e_input"] = acc[K.A_INPUT]
+        col["max_overlap_ratio"] = float(st[K.S_MAXOV])
+        run_max_ov = max(run_max_ov, float(st[K.S_MAXOV]))
+        run_max_fn = max(run_max_fn, float(st[K.S_MAXFN]))
+        st[K.S_MAXOV] = 0.0
+        for key, v in col.items():
+            rows.setdefault(key, []).append(float(v))
+        if parts is not None:
+            parts["pos"].append(pos.copy())
+            parts["vel"].append(vel.copy())
+            parts["omega"].append(omega.copy())
+        # energy-growth guard: stored energy may never exceed E(0) + work input (+1 %)
+        e_mech = sum(col[k] for k in ("e_box_kin", "e_spring", "e_part_kin", "e_part_rot",
+                                      "e_part_pot", "e_contact") if k in col)
+        w_in = col.get("e_input", 0.0)
+        if e0 is None:
+            e0 = e_mech
+        elif e_mech > e0 + w_in + 1e-2 * max(abs(e0), abs(w_in)):
+            raise InstabilityError(
+                f"energy growth at t={col['t']:.6g} s: mechanical energy {e_mech:.6g} J exceeds "
+                f"E(0) + work input = {e0 + w_in:.6g} J by more than 1 %; dt={dt} is too large")
+
+    record()
+    out_steps = list(range(n_out, n_run + 1, n_out))
+    if not out_steps or out_steps[-1] != n_run:
+        out_steps.append(n_run)
+    t_r0 = time.perf_counter()
+    k = 0
+    for target in out_steps:
+        while k < target:
+            m = min(chunk, target - k)
+            do_steps(m, False)
+            k += m
+            done += m
+            check_finite("run")
+            report()
+        record()
+    t_end = time.perf_counter()
+
+    columns = {key: np.asarray(v) for key, v in rows.items()}
+    stepping = (t_end - t_s0)
+    info = {
+        "steps": n_run,
+        "settle_steps": n_settle,
+        "wall_seconds": t_end - t_start,
+        "compile_seconds": compile_seconds,
+        "us_per_step": 1e6 * stepping / max(1, n_run + n_settle),
+        "max_overlap_ratio": run_max_ov,
+        "settle_max_overlap_ratio": settle_max_ov,
+        "max_normal_force": run_max_fn,
+        "n_particles": n,
+        "escaped": 0,      # an escape raises InstabilityError, so a returned run has none
+        "flags": flags,
+        "dt": dt,
+        "n_outputs": len(columns["t"]),
+        "history_capacity": maxc if friction else 0,
+        "run_seconds": t_end - t_r0,
+    }
+    particles = ({k: np.asarray(v) for k, v in parts.items()} if parts is not None else None)
+    return Result(columns=columns, info=info, particles=particles)
