@@ -70,8 +70,8 @@ def tangential_history(s1, s2, s3, vt1, vt2, vt3, en1, en2, en3, kt, gammat, mu,
     ``dt_shear`` = 0 evaluates without advancing the history (LIGGGHTS' setup call).
 
     Returns (s1, s2, s3, fs1, fs2, fs3, fd1, fd2, fd3, slip_energy, stored_energy):
-    the new history, the spring (fs) and dashpot (fd) parts of the force on i, the energy
-    removed by the Coulomb truncation this step, 1/2 kt |shear|^2 stored after it.
+    the new history, the spring (fs) and dashpot (fd) parts of the force on i, the Coulomb
+    slip work of this step (mu |Fn| times the slip), 1/2 kt |shear|^2 stored after it.
     """
     if dt_shear > 0.0:
         s1 += vt1 * dt_shear
@@ -101,8 +101,12 @@ def tangential_history(s1, s2, s3, vt1, vt2, vt3, en1, en2, en3, kt, gammat, mu,
             s1 = -fs1 / kt
             s2 = -fs2 / kt
             s3 = -fs3 / kt
-            # energy the truncation takes out of the spring: 1/2 kt (|s_trial|^2 - |s_new|^2)
-            slip = 0.5 * kt * shrmag2 * (1.0 - ratio * ratio)
+            # Coulomb work: the capped force times the slip (the part of the displacement the
+            # spring did not take), kt (s_trial - s_new) . s_new; YADE's frictionDissipation
+            # is defined the same way.  (The spring also loses 1/2 kt |s_trial - s_new|^2
+            # more than this, an O(dt^2)-per-step artefact of the truncation; the energy
+            # tally books that under the history residual.)
+            slip = kt * shrmag2 * ratio * (1.0 - ratio)
         else:
             fs1 = 0.0
             fs2 = 0.0
@@ -139,3 +143,18 @@ def rolling_cdt(w1, w2, w3, en1, en2, en3, mur, fn_elastic, arm):
 @njit(cache=True)
 def cross(a1, a2, a3, b1, b2, b3):
     return a2 * b3 - a3 * b2, a3 * b1 - a1 * b3, a1 * b2 - a2 * b1
+
+
+def _stable_module_identities(namespace, module):
+    """Reproducible identities for this module's kernels (see kernels._stable_identity):
+    the cached closures of kernels.py pickle the functions they call into their cache key."""
+    from numba.core.registry import CPUDispatcher
+    for name, obj in list(namespace.items()):
+        if isinstance(obj, CPUDispatcher):
+            try:
+                obj._set_uuid(f"{module}.{name}")
+            except Exception:  # pragma: no cover - numba internals changed / already set
+                pass
+
+
+_stable_module_identities(globals(), __name__)

@@ -31,11 +31,13 @@ from __future__ import annotations
 
 import math
 from functools import lru_cache
+from typing import NamedTuple
 
 import numpy as np
 from numba import njit
 
 from .contact import (
+    _stable_module_identities,
     cross,
     effective_moduli,
     hertz_normal,
@@ -67,6 +69,34 @@ S_EN, S_ET_PP, S_ET_PW, S_MAXOV, S_MAXFN, S_OVERFLOW, S_NCONT_PP, S_NCONT_PW = r
 NST = 8
 
 FREE, HARMONIC, FIXED = 0, 1, 2
+
+
+def _source_key() -> int:
+    import hashlib
+    import pathlib
+    h = hashlib.sha256()
+    for f in ("contact.py", "kernels.py"):
+        h.update((pathlib.Path(__file__).with_name(f)).read_bytes())
+    return int(h.hexdigest()[:15], 16) | 1          # never 0
+
+
+_SOURCE_KEY = _source_key()
+
+
+def _stable_identity(dispatcher, name, key):
+    """Give a kernel built inside make_stepper a reproducible identity.
+
+    numba keys its disk cache of a closure on a pickle of the closure's variables; the
+    kernels here close over each other, and a numba dispatcher pickles with a random uuid,
+    so without this every process would miss the cache and recompile (~6 s).  The uuid
+    is derived from the flags and the source hash instead.  (Semi-private numba API: if it
+    ever goes away the kernels still work, they are just compiled every time.)
+    """
+    try:
+        dispatcher._set_uuid(f"reference_solver.kernels.{name}:{key}")
+    except Exception:  # pragma: no cover - numba internals changed
+        pass
+    return dispatcher
 _MOTION_CODE = {"free": FREE, "harmonic": HARMONIC, "fixed": FIXED}
 
 # half-shell stencil: the 13 neighbour cells "after" a cell, so that each pair of cells is
@@ -74,6 +104,21 @@ _MOTION_CODE = {"free": FREE, "harmonic": HARMONIC, "fixed": FIXED}
 _STENCIL = np.array([(dx, dy, dz) for dz in (-1, 0, 1) for dy in (-1, 0, 1) for dx in (-1, 0, 1)
                      if (dz > 0) or (dz == 0 and dy > 0) or (dz == 0 and dy == 0 and dx > 0)],
                     dtype=np.int64)
+
+
+# the six planes: x-min, x-max, y-min, y-max, floor, lid; normals point into the box
+_WALL_NORMALS = np.array([(1.0, 0.0, 0.0), (-1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, -1.0, 0.0),
+                          (0.0, 0.0, 1.0), (0.0, 0.0, -1.0)])
+
+
+@njit(cache=True)
+def touching(pos, radius, i, j):
+    """Cheap overlap test done before the (not inlined) contact evaluation."""
+    d1 = pos[i, 0] - pos[j, 0]
+    d2 = pos[i, 1] - pos[j, 1]
+    d3 = pos[i, 2] - pos[j, 2]
+    rs = radius[i] + radius[j]
+    return d1 * d1 + d2 * d2 + d3 * d3 < rs * rs
 
 
 @njit(cache=True)
@@ -143,10 +188,24 @@ def add_wall_category(catF, catT, catFbox, cat, i, g1, g2, g3, en1, en2, en3, cr
         catT[cat, i, 2] -= cr * q3
 
 
+_stable_module_identities(globals(), __name__)
+
+
+class Kernels(NamedTuple):
+    """The compiled functions of one flag combination (setup and run_steps drive a run;
+    the others are exposed for inspection)."""
+    setup: object
+    run_steps: object
+    compute_forces: object
+    pp_contact: object
+    pw_contact: object
+    sample_powers: object
+
+
 @lru_cache(maxsize=None)
 def make_stepper(gravity: bool, friction: bool, rolling: bool, damper: bool, box_motion: str,
                  cache: bool = True):
-    """Compile ``(setup, run_steps)`` for one combination of effects (see module docstring).
+    """Build the kernels for one combination of effects (see module docstring).
 
     setup(hold, *state): evaluate forces without advancing the tangential history (as
         LIGGGHTS' setup before a run) and sample the tally powers at the current state.
@@ -162,12 +221,19 @@ def make_stepper(gravity: bool, friction: bool, rolling: bool, damper: bool, box
         raise ValueError("damper needs box_motion='free'")
     STENCIL = _STENCIL
     NSTENCIL = _STENCIL.shape[0]
+    WALL_NORMALS = _WALL_NORMALS
+    # numba's disk cache checks only the file a function is defined in; the kernels inline
+    # the law from contact.py, so its hash is made a closure constant (part of the key)
+    SRC = _SOURCE_KEY
+    KEY = f"{GRAVITY}-{FRICTION}-{ROLLING}-{DAMPER}-{MOTION}-{cache}-{SRC}"
 
     # ------------------------------------------------------------- particle-particle
     @njit(cache=cache)
     def pp_contact(i, j, dt_shear, pos, vel, omega, force, torque, mass, radius, amat, bmat,
                    prm, h_par, h_sh, h_cnt, h_par2, h_sh2, h_cnt2, catF, catT, acc, st):
         """One sphere-sphere contact, i < j (the history is stored in row i)."""
+        if SRC == 0:           # never: see SRC above
+            return
         d1 = pos[i, 0] - pos[j, 0]
         d2 = pos[i, 1] - pos[j, 1]
         d3 = pos[i, 2] - pos[j, 2]
@@ -289,6 +355,8 @@ def make_stepper(gravity: bool, friction: bool, rolling: bool, damper: bool, box
         """Particle i against analytic plane w at distance dist (centre to plane), unit
         normal en pointing into the box, plane velocity (vwx, 0, 0).  As fix wall/gran:
         reff = r_i, meff = m_i, the wall's own E, nu."""
+        if SRC == 0:           # never: see SRC above
+            return
         ri = radius[i]
         delta = ri - dist
         if delta <= 0.0:
@@ -367,6 +435,8 @@ def make_stepper(gravity: bool, friction: bool, rolling: bool, damper: bool, box
     def compute_forces(dt_shear, hold, pos, vel, omega, force, torque, mass, radius, amat, bmat,
                        box, prm, grid, cellsz, cell_head, cell_fill, cell_items, pcell,
                        h_par, h_sh, h_cnt, h_par2, h_sh2, h_cnt2, wsh, catF, catT, catFbox, acc, st):
+        if SRC == 0:           # never: see SRC above
+            return
         n = pos.shape[0]
         for i in range(n):
             for d in range(3):
@@ -416,6 +486,8 @@ def make_stepper(gravity: bool, friction: bool, rolling: bool, damper: bool, box
                         i = cell_items[p]
                         for q in range(p + 1, cell_head[c + 1]):
                             j = cell_items[q]
+                            if not touching(pos, radius, i, j):
+                                continue
                             pp_contact(min(i, j), max(i, j), dt_shear, pos, vel, omega, force,
                                        torque, mass, radius, amat, bmat, prm, h_par, h_sh, h_cnt,
                                        h_par2, h_sh2, h_cnt2, catF, catT, acc, st)
@@ -428,6 +500,8 @@ def make_stepper(gravity: bool, friction: bool, rolling: bool, damper: bool, box
                             c2 = (jz * ncy + jy) * ncx + jx
                             for q in range(cell_head[c2], cell_head[c2 + 1]):
                                 j = cell_items[q]
+                                if not touching(pos, radius, i, j):
+                                    continue
                                 pp_contact(min(i, j), max(i, j), dt_shear, pos, vel, omega,
                                            force, torque, mass, radius, amat, bmat, prm, h_par,
                                            h_sh, h_cnt, h_par2, h_sh2, h_cnt2, catF, catT, acc, st)
@@ -445,19 +519,31 @@ def make_stepper(gravity: bool, friction: bool, rolling: bool, damper: bool, box
         vh = box[B_VH]
         x_hi = X + 0.5 * lx
         for i in range(n):
-            xi, yi, zi = pos[i, 0], pos[i, 1], pos[i, 2]
-            pw_contact(i, 0, xi - x_lo, 1.0, 0.0, 0.0, vh, dt_shear, vel, omega, force, torque,
-                       mass, radius, amat, bmat, prm, wsh, catF, catT, catFbox, acc, st, box)
-            pw_contact(i, 1, x_hi - xi, -1.0, 0.0, 0.0, vh, dt_shear, vel, omega, force, torque,
-                       mass, radius, amat, bmat, prm, wsh, catF, catT, catFbox, acc, st, box)
-            pw_contact(i, 2, yi + 0.5 * ly, 0.0, 1.0, 0.0, vh, dt_shear, vel, omega, force, torque,
-                       mass, radius, amat, bmat, prm, wsh, catF, catT, catFbox, acc, st, box)
-            pw_contact(i, 3, 0.5 * ly - yi, 0.0, -1.0, 0.0, vh, dt_shear, vel, omega, force, torque,
-                       mass, radius, amat, bmat, prm, wsh, catF, catT, catFbox, acc, st, box)
-            pw_contact(i, 4, zi, 0.0, 0.0, 1.0, vh, dt_shear, vel, omega, force, torque,
-                       mass, radius, amat, bmat, prm, wsh, catF, catT, catFbox, acc, st, box)
-            pw_contact(i, 5, lz - zi, 0.0, 0.0, -1.0, vh, dt_shear, vel, omega, force, torque,
-                       mass, radius, amat, bmat, prm, wsh, catF, catT, catFbox, acc, st, box)
+            ri = radius[i]
+            for w in range(6):
+                # plane w: distance of the centre to it and its unit normal into the box
+                if w == 0:
+                    dist = pos[i, 0] - x_lo
+                elif w == 1:
+                    dist = x_hi - pos[i, 0]
+                elif w == 2:
+                    dist = pos[i, 1] + 0.5 * ly
+                elif w == 3:
+                    dist = 0.5 * ly - pos[i, 1]
+                elif w == 4:
+                    dist = pos[i, 2]
+                else:
+                    dist = lz - pos[i, 2]
+                if dist >= ri:
+                    if FRICTION:
+                        # contact open: forget its history (LIGGGHTS zeroes c_history)
+                        wsh[i, w, 0] = 0.0
+                        wsh[i, w, 1] = 0.0
+                        wsh[i, w, 2] = 0.0
+                    continue
+                pw_contact(i, w, dist, WALL_NORMALS[w, 0], WALL_NORMALS[w, 1], WALL_NORMALS[w, 2],
+                           vh, dt_shear, vel, omega, force, torque, mass, radius, amat, bmat, prm,
+                           wsh, catF, catT, catFbox, acc, st, box)
         # ---- the box: M X'' = -k X - C V + (wall reactions)_x
         if MOTION == FREE:
             if hold:
@@ -472,6 +558,8 @@ def make_stepper(gravity: bool, friction: bool, rolling: bool, damper: bool, box
     @njit(cache=cache)
     def sample_powers(hold, vel, omega, box, prm, catF, catT, catFbox, pw):
         """Power delivered by each mechanism at the current (full-step) velocities."""
+        if SRC == 0:           # never: see SRC above
+            return
         n = vel.shape[0]
         V = box[B_V]
         for c in range(NCAT + 2):
@@ -507,6 +595,8 @@ def make_stepper(gravity: bool, friction: bool, rolling: bool, damper: bool, box
     def setup(hold, pos, vel, omega, force, torque, mass, radius, amat, bmat, box, prm, grid,
               cellsz, cell_head, cell_fill, cell_items, pcell, h_par, h_sh, h_cnt, h_par2, h_sh2,
               h_cnt2, wsh, catF, catT, catFbox, acc, st, plast):
+        if SRC == 0:           # never: see SRC above
+            return
         compute_forces(0.0, hold, pos, vel, omega, force, torque, mass, radius, amat, bmat, box,
                        prm, grid, cellsz, cell_head, cell_fill, cell_items, pcell, h_par, h_sh,
                        h_cnt, h_par2, h_sh2, h_cnt2, wsh, catF, catT, catFbox, acc, st)
@@ -517,6 +607,8 @@ def make_stepper(gravity: bool, friction: bool, rolling: bool, damper: bool, box
                   radius, amat, bmat, box, prm, grid, cellsz, cell_head, cell_fill, cell_items,
                   pcell, h_par, h_sh, h_cnt, h_par2, h_sh2, h_cnt2, wsh, catF, catT, catFbox,
                   acc, st, plast, pnow):
+        if SRC == 0:           # never: see SRC above
+            return
         n = pos.shape[0]
         dt = prm[P_DT]
         dth = 0.5 * dt
@@ -570,4 +662,6 @@ def make_stepper(gravity: bool, friction: bool, rolling: bool, damper: bool, box
             if st[S_OVERFLOW] != 0.0:
                 return
 
-    return setup, run_steps
+    for f in (pp_contact, pw_contact, compute_forces, sample_powers, setup, run_steps):
+        _stable_identity(f, f.py_func.__name__, KEY)
+    return Kernels(setup, run_steps, compute_forces, pp_contact, pw_contact, sample_powers)

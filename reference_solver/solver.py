@@ -113,7 +113,7 @@ def simulate(p: Problem, progress=None) -> Result:
     pnow = np.zeros(K.NCAT + 2)
     box = np.zeros(K.NBOX)
 
-    setup, run_steps = K.make_stepper(flags["gravity"], friction, flags["rolling"],
+    setup, run_steps, *_ = K.make_stepper(flags["gravity"], friction, flags["rolling"],
                                       flags["damper"], p.box_motion)
 
     def do_setup(hold):

@@ -1,0 +1,73 @@
+"""Ready-made problems for tests and benchmarks (not used by the solver itself).
+
+``baseline_free_decay(n)``: steel (45Mn2, PAPER.md Table 1) spheres of 4 mm in a box on a
+spring, the paper's number study.  Assumptions (the paper leaves them out): box 40 x 20 x
+20 mm for 70 spheres (fill fraction 15 %), scaled with n^(1/3) to keep that fill; box mass
+0.1 kg for 70 spheres (PAPER.md: the stated mass ratios imply 0.1 kg), scaled with n so the
+particle/box mass ratio stays 18.3 %; spring for f = 10 Hz; X0 = 5 mm; steel walls.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .problem import Problem
+
+STEEL = dict(youngs=2.04e11, poisson=0.23, density=7800.0)
+
+
+def lattice_positions(n, radius, box_size, gap=None, seed=0, x_center=0.0):
+    """n sphere centres on a simple cubic lattice filling the box from the floor up,
+    jittered by up to gap/4 (reproducible with ``seed``), no overlaps."""
+    Lx, Ly, Lz = box_size
+    d = 2.0 * radius
+    gap = 0.1 * d if gap is None else gap
+    step = d + gap
+    nx, ny, nz = (int((L - gap) // step) for L in box_size)
+    if nx * ny * nz < n:
+        raise ValueError(f"n={n}: only {nx * ny * nz} spheres of d={d} fit the lattice in box {box_size}")
+    rng = np.random.default_rng(seed)
+    pts = []
+    for k in range(nz):
+        for j in range(ny):
+            for i in range(nx):
+                pts.append((x_center - Lx / 2 + gap + radius + i * step,
+                            -Ly / 2 + gap + radius + j * step,
+                            gap + radius + k * step))
+    pos = np.array(pts[:n], dtype=float)
+    # centre each layer's footprint in x and y so the packing is not lopsided
+    pos[:, 0] += 0.5 * (Lx - 2 * gap - (nx * step - gap))
+    pos[:, 1] += 0.5 * (Ly - 2 * gap - (ny * step - gap))
+    pos += rng.uniform(-gap / 4, gap / 4, size=pos.shape)
+    return pos
+
+
+def baseline_free_decay(n=70, *, dt=2e-7, duration=0.05, output_interval=1e-3, settle_time=0.01,
+                        restitution=0.5, friction=0.3, rolling=None, gravity=9.81, damper=0.5,
+                        x0=5e-3, frequency=10.0, seed=0, **overrides) -> Problem:
+    """The project's free-decay baseline with n steel 4 mm spheres (see module docstring).
+
+    ``damper`` is C in N s/m (assumed 0.5: rail friction stand-in, box damping ratio
+    C / (2 sqrt(k M)) = 0.04 for 70 spheres); None switches the damper off.
+    """
+    r = 2e-3
+    scale = (n / 70.0) ** (1.0 / 3.0)
+    box = (0.04 * scale, 0.02 * scale, 0.02 * scale)
+    M = 0.1 * n / 70.0
+    k = M * (2 * math.pi * frequency) ** 2
+    pos = lattice_positions(n, r, box, seed=seed, x_center=x0)
+    kw = dict(
+        radius=np.full(n, r), density=np.full(n, STEEL["density"]),
+        youngs=np.full(n, STEEL["youngs"]), poisson=np.full(n, STEEL["poisson"]),
+        pos=pos, vel=np.zeros((n, 3)), omega=np.zeros((n, 3)),
+        wall_youngs=STEEL["youngs"], wall_poisson=STEEL["poisson"],
+        restitution_pp=restitution, restitution_pw=restitution,
+        friction_pp=friction, friction_pw=friction,
+        rolling_pp=rolling, rolling_pw=rolling,
+        gravity=gravity, box_size=box, box_motion="free",
+        box_mass=M, box_stiffness=k, box_damper=damper, box_x0=x0, box_v0=0.0,
+        settle_time=settle_time, dt=dt, duration=duration, output_interval=output_interval,
+    )
+    kw.update(overrides)
+    return Problem(**kw)
