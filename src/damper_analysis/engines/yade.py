@@ -1,0 +1,342 @@
+"""YADE 2023.02a behind the engine interface: scene -> script -> run -> standard trace.
+
+The script (templates/yade/script.py.j2) is run headless, `yade -n -x script.py`, by the
+system python3 of the Debian package (not the venv). It uses the Hertz-Mindlin law
+`Ip2_FrictMat_FrictMat_MindlinPhys` + `Law2_ScGeom_MindlinPhys_Mindlin(calcEnergy=True)`,
+the closed box as six `utils.box` walls in one clump (mass M set by hand, free along x
+only), the box spring and damper applied by a PyRunner between InteractionLoop and
+NewtonIntegrator, and a PyRunner that writes one row per output interval.
+
+What YADE does differently from the LIGGGHTS-type law of the other engines, and what
+this adapter does about it (every item is written to the sidecar's `mappings`):
+
+- Normal damping. YADE's c_n = 2 betan sqrt(m* k_n) with k_n = 3/2 kno sqrt(delta)
+  = 2 E* sqrt(R* delta) (Ip2_FrictMat_FrictMat_MindlinPhys docs) is LIGGGHTS'
+  gamma_n = -2 sqrt(5/6) beta sqrt(m* S_n), S_n = 2 Y* sqrt(R* delta): the same law with
+  betan = sqrt(5/6) |beta|. But YADE clips the total normal force at zero (no pull at the
+  end of a contact), so the achieved restitution is higher than the law's coefficient.
+  We give betan from `law_coefficient_for_restitution(e, clip=True)`, so the achieved
+  restitution equals the scene's. (YADE's own `en` input would use the fit of Thornton
+  et al. 2013 instead; we give betan directly so the mapping is the project's one.)
+- Tangential damping. YADE's c_s = 2 betas sqrt(m* k_s), k_s = 8 G* sqrt(R* delta), is
+  LIGGGHTS' gamma_t; YADE would reuse betan for it. We give betas from the unclipped
+  coefficient (the value LIGGGHTS and the reference solver use), since the tangential
+  direction has no clipping.
+- Wall contacts. `Ig2_Box_Sphere_ScGeom` reports both radii as the sphere's r, so Ip2
+  uses R* = r/2 instead of r for a plane. YADE computes E* and G* from the two materials
+  only, so each wall is given an effective material whose compliance makes
+  kno = 4/3 E* sqrt(R*) and kso = 8 G* sqrt(R*) those of a sphere on a plane with the real
+  wall (see `plane_contact_wall_material`). Its Young's modulus is a contact parameter,
+  not a material: it may be negative for a soft particle on a stiff wall. One wall set
+  per particle material, kept apart by collision masks.
+- Wall mass. The walls are clump members marked non-dynamic, so the contact law uses the
+  particle's mass as m* (a wall of infinite mass, as a LIGGGHTS mesh).
+- NewtonIntegrator's default numerical damping (0.2) is set to 0.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+import shutil
+import subprocess
+from dataclasses import dataclass
+from functools import lru_cache
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from reference_solver.restitution import beta_from_coefficient, law_coefficient_for_restitution
+
+from .. import GRAVITY
+from ..materials import Material
+from ..packing import pack
+from ..render import write_rendered
+from ..scene import Scene, dump_scene
+from ..timestep import stable_derived
+from ..trace import Trace, write_trace
+from .base import Engine, EngineError, Progress, clear_result, sidecar
+from .process import run_logged
+
+SCRIPT = "script.py"
+RAW = "yade_trace.txt"       # the rows the script writes (whitespace table with a header)
+FINAL = "yade_final.txt"     # particle positions at the end of the run
+LOG = "yade.log"
+ANSI = re.compile(r"\x1b\[[0-9;]*m")
+# Lines that carry YADE's error: a Python traceback ends with "SomeError: message"; C++
+# assertions and fatal log lines name themselves.
+ERROR_MARKERS = ("Error:", "FATAL ERROR", "Assertion", "Segmentation fault", "Aborted")
+
+# Spring/damper force held for a number of steps (a PyRunner call costs ~20-25 us, as
+# much as a step): at most this many steps, and at least this many updates per period.
+SDOF_MAX_STEPS = 100
+SDOF_UPDATES_PER_PERIOD = 2000
+
+
+def yade_executable() -> str:
+    path = shutil.which("yade")
+    if path is None:
+        raise EngineError("yade is not installed (Debian package `yade`; expected `yade` on PATH)")
+    return path
+
+
+@lru_cache(maxsize=1)
+def yade_version() -> str:
+    try:
+        out = subprocess.run([yade_executable(), "--version"], capture_output=True, text=True, timeout=60).stdout
+    except (OSError, subprocess.TimeoutExpired):
+        return "unknown"
+    found = re.search(r"Yade version:\s*(\S+)", out)
+    return found.group(1) if found else "unknown"
+
+
+# -- contact mappings ----------------------------------------------------------------------
+
+def betan_for_restitution(e: float) -> float:
+    """YADE's normal damping ratio betan that achieves restitution e with the clipped law:
+    betan = sqrt(5/6) |beta(e_law)|, e_law = law_coefficient_for_restitution(e, clip=True)."""
+    return math.sqrt(5.0 / 6.0) * abs(beta_from_coefficient(law_coefficient_for_restitution(e, clip=True)))
+
+
+def betas_for_restitution(e: float) -> float:
+    """YADE's tangential damping ratio betas equal to the LIGGGHTS/reference tangential
+    damping for restitution e: sqrt(5/6) |beta(law_coefficient_for_restitution(e))|."""
+    return math.sqrt(5.0 / 6.0) * abs(beta_from_coefficient(law_coefficient_for_restitution(e, clip=False)))
+
+
+def _normal_compliance(m: Material) -> float:
+    """(1 - nu^2)/E: E* = 1/(c_i + c_j) (Hertz; YADE and LIGGGHTS alike)."""
+    return (1.0 - m.nu**2) / m.E
+
+
+def _shear_compliance(m: Material) -> float:
+    """(2 - nu)/G = 2 (2 - nu)(1 + nu)/E: G* = 1/(s_i + s_j) (Mindlin; YADE 2023 and LIGGGHTS)."""
+    return (2.0 - m.nu) / m.G
+
+
+def plane_contact_wall_material(particle: Material, wall: Material) -> tuple[float, float]:
+    """(E, nu) of the wall material to give YADE so that its box-sphere contact, computed
+    with R* = r/2, has the stiffness of a sphere on a plane (R* = r) of the real wall.
+
+    kno = 4/3 E* sqrt(R*) must not change when R* is halved, so E* must grow by sqrt(2):
+    the wall's normal compliance a = (c_p + c_w)/sqrt(2) - c_p, and likewise its shear
+    compliance b = (s_p + s_w)/sqrt(2) - s_p. A material with compliances (a, b) has
+    b/a = 2(2 - nu)/(1 - nu), hence nu = (q - 4)/(q - 2) with q = b/a, and E = (1 - nu^2)/a.
+    q is a weighted mean of the two materials' own b/a ratios, so nu stays in [0, 0.5) for
+    physical inputs; E is negative when the particle is much softer than the wall
+    (a < 0), which YADE accepts: only E* enters the law.
+    """
+    cp, cw = _normal_compliance(particle), _normal_compliance(wall)
+    sp, sw = _shear_compliance(particle), _shear_compliance(wall)
+    a = (cp + cw) / math.sqrt(2.0) - cp
+    b = (sp + sw) / math.sqrt(2.0) - sp
+    if a == 0.0:  # an exactly rigid effective wall: any huge modulus, same ratio
+        a = 1e-30 * cp
+    q = b / a
+    nu = (q - 4.0) / (q - 2.0)
+    return (1.0 - nu * nu) / a, nu
+
+
+# -- context for the template ----------------------------------------------------------------
+
+@dataclass(frozen=True)
+class Plan:
+    """The numbers of one YADE run, as the script and the parser see them."""
+
+    dt: float
+    settle_steps: int
+    run_steps: int
+    output_every: int
+    sdof_every: int | None
+    rows: int
+
+
+def plan(scene: Scene) -> Plan:
+    """Steps and rows as the reference solver takes them: a row every round(interval/dt)
+    steps from release, and one more at the last step if the duration is not a multiple."""
+    d = stable_derived(scene)
+    out = max(1, round(scene.numerics.output_interval / d.timestep))
+    rows = d.steps // out + 1 + (1 if d.steps % out else 0)
+    sdof = None
+    if scene.box_motion != "fixed":
+        ex = scene.container.excitation
+        period = 1.0 / (d.natural_frequency if scene.box_motion == "free" else ex.frequency)
+        sdof = max(1, min(SDOF_MAX_STEPS, int(period / (SDOF_UPDATES_PER_PERIOD * d.timestep))))
+    return Plan(dt=d.timestep, settle_steps=d.settle_steps if scene.effects.settling else 0,
+                run_steps=d.steps, output_every=out, sdof_every=sdof, rows=rows)
+
+
+def _distinct(materials: list[Material]) -> list[Material]:
+    out: list[Material] = []
+    for m in materials:
+        if m not in out:
+            out.append(m)
+    return out
+
+
+def context(scene: Scene) -> tuple[dict, dict]:
+    """The template context of a scene, and the mappings applied (for the sidecar)."""
+    if scene.effects.rolling_resistance:
+        raise EngineError("the YADE adapter does not model rolling resistance (effects.rolling_resistance); "
+                          "switch it off or use the reference or LIGGGHTS engine")
+    p = plan(scene)
+    c, ex, fx, ct = scene.container, scene.container.excitation, scene.effects, scene.contact
+    pk = pack(scene)
+    mats = _distinct([g.material for g in scene.particles.groups])
+    group_mat = [mats.index(g.material) for g in scene.particles.groups]
+    walls = [plane_contact_wall_material(m, c.wall_material) for m in mats]
+    e = {"pp": ct.restitution.particle_particle, "pw": ct.restitution.particle_wall}
+    betan = {k: betan_for_restitution(v) for k, v in e.items()}
+    # Frictionless: the materials' friction angle is zero, so YADE's Coulomb limit is zero
+    # and there is no tangential force (nor tangential damping) at all.
+    friction = {"pp": ct.friction.particle_particle, "pw": ct.friction.particle_wall} if fx.friction else None
+    betas = {k: betas_for_restitution(v) for k, v in e.items()} if fx.friction else None
+
+    def floats(v) -> tuple[float, ...]:
+        return tuple(float(x) for x in v)
+
+    ctx = dict(
+        scene_name=scene.name, scene_hash=scene.digest(), yade_version="2023.02a", plan=p, raw=RAW, final=FINAL,
+        box=dict(motion=scene.box_motion, size=floats(c.inner_size), x0=ex.x0 if ex.kind != "harmonic" else 0.0,
+                 v0=ex.v0, thickness=float(2 * pk.radius.max()), mass=c.mass, stiffness=c.stiffness,
+                 damper=c.damper if fx.damper else None, amplitude=ex.amplitude, frequency=ex.frequency),
+        particles=[dict(pos=floats(pk.pos[i]), radius=float(pk.radius[i]), material=group_mat[pk.group[i]],
+                        vel=floats(pk.vel[i]), omega=floats(pk.omega[i])) for i in range(pk.n)],
+        particle_materials=[dict(E=m.E, nu=m.nu, density=m.density, name=m.name) for m in mats],
+        wall_materials=[dict(E=E, nu=nu, density=c.wall_material.density,
+                             name=f"{c.wall_material.name} seen by {m.name}") for (E, nu), m in zip(walls, mats)],
+        use_masks=len(mats) > 1, gravity=GRAVITY if fx.gravity else None, settling=fx.settling,
+        betan=betan, betas=betas, friction=friction,
+    )
+    return ctx, mappings(scene, p, mats, walls, e, betan, betas)
+
+
+def mappings(scene: Scene, p: Plan, mats: list[Material], walls: list[tuple[float, float]],
+             e: dict, betan: dict, betas: dict | None) -> dict:
+    """What the adapter gave YADE instead of the scene's values, and why (the sidecar)."""
+    pairs = {"pp": "particle_particle", "pw": "particle_wall"}
+    wall = scene.container.wall_material
+    out = {
+        "restitution_normal": {
+            "rule": "YADE clips the normal force at zero, so betan = sqrt(5/6) |beta(e_law)| with "
+                    "e_law = law_coefficient_for_restitution(e, clip=True): the achieved restitution is the scene's",
+            **{pairs[k]: {"achieved": e[k], "law_coefficient_clipped": law_coefficient_for_restitution(e[k], clip=True),
+                          "betan": betan[k]} for k in pairs},
+        },
+        "wall_contact_stiffness": {
+            "rule": "Ig2_Box_Sphere_ScGeom gives R* = r/2 for a wall; each wall set gets an effective material so that "
+                    "kno = 4/3 E* sqrt(r) and kso = 8 G* sqrt(r) of a sphere on a plane of the real wall",
+            "walls": [{"particle_material": m.name, "wall_material": wall.name, "young": E, "poisson": nu}
+                      for (E, nu), m in zip(walls, mats)],
+        },
+        "wall_mass": "walls are non-dynamic clump members: m* of a wall contact is the particle's mass (an immovable wall)",
+        "newton_damping": "NewtonIntegrator damping 0 (YADE's default 0.2 is numerical damping)",
+        "e_contact": "normElastEnergy() plus |F_s|^2 / (2 k_s) of the tangential springs (not the drifting shearEnergy sum)",
+    }
+    if betas is not None:
+        out["tangential_damping"] = {
+            "rule": "betas = sqrt(5/6) |beta(law_coefficient_for_restitution(e))|, the unclipped value LIGGGHTS and the "
+                    "reference solver use, instead of YADE's default betas = betan",
+            **{pairs[k]: {"law_coefficient": law_coefficient_for_restitution(e[k]), "betas": betas[k]} for k in pairs},
+        }
+    if scene.box_motion == "free":
+        out["box_force"] = {
+            "every_steps": p.sdof_every,
+            "rule": "spring and damper force held for every_steps steps, evaluated at the interval's predicted mean "
+                    "position and velocity (no lag, so no energy pumped in); damper work tallied from the force applied",
+        }
+    elif scene.box_motion == "harmonic":
+        out["input_work"] = {
+            "every_steps": p.sdof_every,
+            "rule": "HarmonicMotionEngine drives the box; input work W = p V - p0 V0 - int p A dt from the fill's x "
+                    "momentum p (trapezoid over samples every every_steps steps)",
+        }
+    return out
+
+
+# -- the engine ------------------------------------------------------------------------------
+
+class YadeEngine(Engine):
+    name = "yade"
+
+    def version(self) -> str:
+        return yade_version()
+
+    def render(self, scene: Scene, outdir: Path) -> Path:
+        outdir = Path(outdir)
+        outdir.mkdir(parents=True, exist_ok=True)
+        ctx, _ = context(scene)
+        dump_scene(scene, outdir / "scene.yaml")
+        return write_rendered("yade", "script.py.j2", ctx, outdir / SCRIPT)
+
+    def run(self, scene: Scene, outdir: Path, *, progress: Progress | None = None, threads: int = 1,
+            timeout: float | None = None, **options) -> Trace:
+        """Render, run `yade -n -x script.py` (with `-j threads`), parse into the trace.
+        Options: threads (OpenMP threads, default 1: -j2 is slower for ~100 spheres),
+        timeout (s)."""
+        if options:
+            raise ValueError(f"the YADE engine takes the options threads, timeout; not {sorted(options)}")
+        outdir = Path(outdir)
+        outdir.mkdir(parents=True, exist_ok=True)
+        clear_result(outdir)
+        for name in (RAW, FINAL):
+            (outdir / name).unlink(missing_ok=True)
+        ctx, mappings = context(scene)
+        self.render(scene, outdir)
+        p = ctx["plan"]
+        cmd = [yade_executable(), "-n", "-x", "-j", str(int(threads)), SCRIPT]
+
+        total = p.settle_steps + p.run_steps
+
+        def on_line(line: str) -> None:
+            # "PROGRESS settling|run <fraction of the stage>" -> fraction of all steps
+            if progress is None or not line.startswith("PROGRESS "):
+                return
+            try:
+                _, stage, frac = line.split()
+                done = float(frac) * (p.settle_steps if stage == "settling" else p.run_steps)
+                progress(min(1.0, (done + (p.settle_steps if stage == "run" else 0)) / total))
+            except ValueError:
+                pass
+
+        log = outdir / LOG
+        try:
+            seconds = run_logged(cmd, cwd=outdir, log=log, markers=ERROR_MARKERS, timeout=timeout, on_line=on_line)
+        except EngineError as err:  # YADE colours its log lines: quote them plain
+            raise EngineError(ANSI.sub("", str(err).split("\n  log: ")[0]), log) from None
+        table = parse_output(outdir / RAW, log)
+        if len(table) != p.rows:
+            raise EngineError(f"yade wrote {len(table)} rows, expected {p.rows}", log)
+        steps, run_seconds = run_timing(log)
+        meta = sidecar(scene, engine=self.name, version=self.version(), dt=p.dt, steps=p.run_steps,
+                       wall_seconds=seconds, warnings=[], mappings=mappings,
+                       settle_steps=p.settle_steps, threads=int(threads), command=" ".join(cmd),
+                       run_seconds=run_seconds, us_per_step=1e6 * run_seconds / steps)
+        trace = Trace(table, meta)
+        write_trace(outdir, trace)
+        return trace
+
+
+DISSIPATION = ["e_diss_damper", "e_diss_normal", "e_diss_tangential", "e_diss_friction"]
+
+
+def parse_output(path: Path, log: Path | None = None) -> pd.DataFrame:
+    """The script's rows as a standard trace table, with e_diss_total the sum of the
+    mechanisms present (each already counted from the release)."""
+    if not path.is_file():
+        raise EngineError(f"yade wrote no output table {path.name}", log)
+    table = pd.read_csv(path, sep=r"\s+")
+    if table.empty or not np.all(np.isfinite(table.to_numpy(dtype=float))):
+        raise EngineError(f"yade output {path.name} is empty or has non-finite values", log)
+    present = [c for c in DISSIPATION if c in table.columns]
+    table["e_diss_total"] = table[present].sum(axis=1)
+    return table
+
+
+def run_timing(log: Path) -> tuple[int, float]:
+    """(steps, seconds) of the run from release, as the script reports them."""
+    found = re.findall(r"^TIMING steps (\d+) seconds (\S+)", log.read_text(errors="replace"), re.M)
+    if not found:
+        raise EngineError("yade finished without its TIMING line (the script did not complete)", log)
+    return int(found[-1][0]), float(found[-1][1])

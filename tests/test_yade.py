@@ -1,0 +1,220 @@
+"""The YADE adapter: rendered scripts, and runs of the real `yade` (marked `engine`).
+
+Each engine test asserts a physical fact against an independent yardstick: the requested
+restitution (single drop), the reference solver (one sphere in the free box), the energy
+balance (baseline fill, harmonic forcing). Runs are short: about a minute in all.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+import shutil
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from damper_analysis.engines import get_engine
+from damper_analysis.engines.base import EngineError
+from damper_analysis.engines.yade import FINAL, SCRIPT, YadeEngine, plane_contact_wall_material
+from damper_analysis.materials import library
+from damper_analysis.scene import load_scene
+from damper_analysis.trace import STORED, read_trace
+
+from conftest import SCENES
+
+needs_yade = pytest.mark.skipif(shutil.which("yade") is None, reason="yade is not installed")
+
+
+def scene(name: str, overrides: dict | None = None):
+    return load_scene(SCENES / f"{name}.yaml", overrides)
+
+
+def script(name: str, tmp_path: Path, overrides: dict | None = None) -> str:
+    text = YadeEngine().render(scene(name, overrides), tmp_path / name).read_text()
+    compile(text, SCRIPT, "exec")  # valid Python for YADE's interpreter
+    return text
+
+
+# -- rendering ----------------------------------------------------------------------------
+
+# Code that exists only for an effect (regular expressions, per line): names the pieces
+# define or the calls they make.
+EFFECT_CODE = {
+    "friction": ["frictAngle", "MU_PP", "betas", "shear_elastic_energy", "e_diss_friction"],
+    "gravity": ["gravity=", "^G = ", "e_part_pot"],
+    "damper": ["DAMPER", "^C = ", "damper_force", "e_diss_damper"],
+    "settling": ["SETTLE_STEPS", "PROGRESS settling"],
+    "spring": ["^K = ", "setPermF", "e_spring"],
+    "harmonic": ["HarmonicMotionEngine", "e_input"],
+}
+
+
+def has(text: str, code: str) -> bool:
+    return re.search(code, text, re.M) is not None
+
+
+def test_effects_that_are_off_leave_no_code(tmp_path):
+    # single_drop: fixed box, gravity only; one_particle_box: free box, no gravity, no damper
+    drop = script("single_drop", tmp_path)
+    for effect in ("friction", "damper", "settling", "spring", "harmonic"):
+        for code in EFFECT_CODE[effect]:
+            assert not has(drop, code), f"single_drop has {code!r} of effect {effect} that is off"
+    for code in EFFECT_CODE["gravity"]:
+        assert has(drop, code)
+    box = script("one_particle_box", tmp_path)
+    for effect in ("friction", "gravity", "damper", "settling", "harmonic"):
+        for code in EFFECT_CODE[effect]:
+            assert not has(box, code), f"one_particle_box has {code!r} of effect {effect} that is off"
+    # the positive control: baseline has them all on (but no forcing)
+    base = script("baseline", tmp_path)
+    for effect in ("friction", "gravity", "damper", "settling", "spring"):
+        for code in EFFECT_CODE[effect]:
+            assert has(base, code), f"baseline lacks {code!r} of effect {effect}"
+    assert "HarmonicMotionEngine" not in base
+
+
+def test_script_starts_from_the_shared_packing(tmp_path):
+    from damper_analysis.packing import pack
+
+    text = script("baseline", tmp_path)
+    pk = pack(scene("baseline"))
+    for i in (0, pk.n - 1):
+        assert f"({pk.pos[i][0]}, {pk.pos[i][1]}, {pk.pos[i][2]}, {pk.radius[i]}, 0," in text
+
+
+@pytest.mark.parametrize("particle", ["steel_45Mn2", "lead", "polyacrylic_resin"])
+def test_wall_material_gives_the_plane_contact_stiffness(particle):
+    # YADE: kno = 4/3 E* sqrt(r/2) with E* = 1/(c_p + c_wall'); must equal 4/3 E*_true sqrt(r)
+    lib = library()
+    p, w = lib[particle], lib["steel_45Mn2"]
+    E, nu = plane_contact_wall_material(p, w)
+    Gw = E / (2 * (1 + nu))
+    E_yade = 1 / ((1 - p.nu**2) / p.E + (1 - nu**2) / E)
+    G_yade = 1 / ((2 - p.nu) / p.G + (2 - nu) / Gw)
+    E_true = 1 / ((1 - p.nu**2) / p.E + (1 - w.nu**2) / w.E)
+    G_true = 1 / ((2 - p.nu) / p.G + (2 - w.nu) / w.G)
+    assert E_yade * math.sqrt(0.5) == pytest.approx(E_true, rel=1e-12)
+    assert G_yade * math.sqrt(0.5) == pytest.approx(G_true, rel=1e-12)
+    assert 0 <= nu < 0.5
+
+
+def test_rolling_resistance_is_refused(tmp_path):
+    over = {"effects": {"rolling_resistance": True}, "contact": {"rolling_friction": {"particle_particle": 0.01, "particle_wall": 0.01}}}
+    with pytest.raises(EngineError, match="rolling resistance"):
+        YadeEngine().render(scene("baseline", over), tmp_path)
+
+
+# -- runs of the real yade ------------------------------------------------------------------
+
+def rebound_restitution(table: pd.DataFrame, m: float, r: float, g: float) -> float:
+    """Restitution of the single bounce from the flight energy E = KE + m g z before and
+    after it (constant in flight): v^2 at the floor (z = r) is 2 (E/m - g r). The contact
+    (11 us) falls between rows; the row where the normal dissipation jumps is skipped."""
+    energy = (table.e_part_kin + table.e_part_pot).to_numpy()
+    hit = int(np.argmax(table.e_diss_normal.to_numpy() > 0))
+    assert 10 < hit < len(table) - 10, "no bounce inside the run"
+    e_in, e_out = energy[: hit - 1].mean(), energy[hit + 1:].mean()
+    return math.sqrt((e_out - m * g * r) / (e_in - m * g * r))
+
+
+@pytest.mark.engine
+@needs_yade
+@pytest.mark.parametrize("e", [0.5, 0.7])
+def test_single_drop_rebounds_with_the_requested_restitution(tmp_path, e):
+    # 0.5 is where YADE's clipping matters most: the law's own coefficient would give 0.55.
+    # The contact is resolved by ~45 steps (timestep_fraction 0.05): the time-stepping
+    # error of e is ~0.2 %, well inside the 1 % asked for.
+    s = scene("single_drop", {"contact": {"restitution": {"particle_particle": e, "particle_wall": e}}})
+    trace = get_engine("yade").run(s, tmp_path)
+    g0 = s.particles.groups[0]
+    m = g0.material.density * math.pi * g0.diameter**3 / 6
+    achieved = rebound_restitution(trace.table, m, g0.diameter / 2, 9.81)
+    assert achieved == pytest.approx(e, rel=0.01)
+    assert trace.meta["mappings"]["restitution_normal"]["particle_wall"]["achieved"] == e
+
+
+@pytest.mark.engine
+@needs_yade
+def test_one_particle_box_agrees_with_the_reference_solver(tmp_path):
+    # Same packing, same law (mapped), same box: the box displacement over the first 5
+    # periods must agree within 1 % of the initial amplitude (measured: ~0.3 %).
+    s = scene("one_particle_box")
+    yade = get_engine("yade").run(s, tmp_path / "yade").table
+    ref = get_engine("reference").run(s, tmp_path / "reference").table
+    period = 2 * math.pi * math.sqrt(s.container.mass / s.container.stiffness)
+    assert np.allclose(yade.t, ref.t, rtol=0, atol=1e-9)
+    first = (ref.t <= 5 * period).to_numpy()
+    assert first.sum() > 900
+    x0 = s.container.excitation.initial_displacement
+    assert np.max(np.abs(yade.box_x[first] - ref.box_x[first])) < 0.01 * x0
+    # there were impacts, and they took energy
+    assert yade.e_diss_normal.iloc[-1] > 0.1 * 0.5 * s.container.stiffness * x0**2
+
+
+@pytest.mark.engine
+@needs_yade
+def test_baseline_balances_energy_by_mechanism(tmp_path):
+    # 20 ms of settling, 30 ms of free decay (the box passes its equilibrium: the fill is
+    # thrown against the walls). ~10 s on one core.
+    s = scene("baseline", {"numerics": {"settling_time": 0.02, "duration": 0.03}})
+    trace = get_engine("yade").run(s, tmp_path)
+    t = trace.table
+    e0 = trace.mechanical_energy()[0]
+    assert set(STORED) <= set(t.columns)
+    # balance: stored + dissipated - E(0); YADE's dissipation tallies use the half-step
+    # velocity (an O(dt) error of ~0.7 % of what is dissipated), well below 1 % of E(0)
+    assert np.max(np.abs(trace.balance_residual())) < 0.01 * e0
+    mechanisms = ["e_diss_normal", "e_diss_tangential", "e_diss_friction", "e_diss_damper"]
+    end = t.iloc[-1]
+    for name in mechanisms:
+        assert end[name] > 0, f"no {name}"
+        assert np.all(np.diff(t[name]) >= -1e-15), f"{name} is not cumulative"
+    assert np.allclose(t[mechanisms].sum(axis=1), t.e_diss_total, rtol=1e-12, atol=0)
+    # no particle outside the container (centres inside the inner region less a radius,
+    # up to the contact overlaps, < 1 % of a radius)
+    final = (tmp_path / FINAL).read_text().splitlines()
+    box_x = float(final[0].split()[1])
+    xyzr = np.array([[float(v) for v in line.split()] for line in final[1:]])
+    assert len(xyzr) == s.particles.count
+    lx, ly, lz = s.container.inner_size
+    slack = 0.01 * xyzr[:, 3]
+    assert np.all(np.abs(xyzr[:, 0] - box_x) <= lx / 2 - xyzr[:, 3] + slack)
+    assert np.all(np.abs(xyzr[:, 1]) <= ly / 2 - xyzr[:, 3] + slack)
+    assert np.all((xyzr[:, 2] >= xyzr[:, 3] - slack) & (xyzr[:, 2] <= lz - xyzr[:, 3] + slack))
+    assert read_trace(tmp_path).meta["engine"] == "yade"
+
+
+@pytest.mark.engine
+@needs_yade
+def test_harmonic_forcing_input_work_balances(tmp_path):
+    # One sphere in a box driven at 6 mm, 12 Hz (the sphere rattles between the x walls):
+    # the input work from the fill's momentum must close the balance and match the
+    # reference solver's directly tallied power.
+    over = {"container": {"mass": None, "stiffness": None,
+                          "excitation": {"kind": "harmonic", "amplitude": 0.006, "frequency": 12.0, "initial_displacement": None}},
+            "particles": {"positions": [[0.0, 0.0, 0.006]]}, "numerics": {"duration": 0.2}}
+    s = scene("one_particle_box", over)
+    yade = get_engine("yade").run(s, tmp_path / "yade")
+    ref = get_engine("reference").run(s, tmp_path / "reference").table
+    w = yade.table.e_input.iloc[-1]
+    assert w > 1e-4
+    assert np.max(np.abs(yade.balance_residual())) < 0.01 * w
+    assert w == pytest.approx(ref.e_input.iloc[-1], rel=0.02)
+
+
+@pytest.mark.engine
+@needs_yade
+def test_failed_run_quotes_yade_and_writes_no_trace(tmp_path):
+    # A step 200x the stable one: the sphere goes through the floor; the script stops with
+    # its error, the adapter quotes it with the log path, and a stale trace is removed.
+    (tmp_path / "trace.csv").write_text("t\n0\n")
+    (tmp_path / "trace.json").write_text("{}")
+    s = scene("single_drop", {"numerics": {"timestep": 5e-5, "timestep_fraction": None, "allow_unstable_timestep": True}})
+    with pytest.raises(EngineError, match="left the container") as err:
+        get_engine("yade").run(s, tmp_path)
+    assert err.value.log == tmp_path / "yade.log" and err.value.log.is_file()
+    assert "log:" in str(err.value)
+    assert not (tmp_path / "trace.csv").exists() and not (tmp_path / "trace.json").exists()
