@@ -31,8 +31,9 @@ def run_logged(cmd: Sequence[str], *, cwd: Path, log: Path, markers: Sequence[st
     start = time.perf_counter()
     with open(log, "w") as out:
         try:
+            # errors="replace": a crashing engine can print bytes that are not UTF-8
             proc = subprocess.Popen(list(cmd), cwd=cwd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-                                    text=True, env=env, bufsize=1)
+                                    text=True, errors="replace", env=env, bufsize=1)
         except OSError as err:
             raise EngineError(f"cannot start {cmd[0]}: {err.strerror}", log) from None
         assert proc.stdout is not None
