@@ -226,9 +226,18 @@ def make_stepper(gravity: bool, friction: bool, rolling: bool, damper: bool, box
     # the law from contact.py, so its hash is made a closure constant (part of the key)
     SRC = _SOURCE_KEY
     KEY = f"{GRAVITY}-{FRICTION}-{ROLLING}-{DAMPER}-{MOTION}-{cache}-{SRC}"
+    TAG = f"g{GRAVITY:d}f{FRICTION:d}r{ROLLING:d}d{DAMPER:d}_{box_motion}"
+
+    def kernel(fn):
+        """@njit with a name per flag combination: numba names compiled closures by
+        qualified name plus a per-process counter, so two combinations loaded from the
+        disk cache could otherwise link against each other's inner functions."""
+        fn.__name__ = f"{fn.__name__}_{TAG}"
+        fn.__qualname__ = f"{fn.__qualname__}_{TAG}"
+        return _stable_identity(njit(cache=cache)(fn), fn.__name__, KEY)
 
     # ------------------------------------------------------------- particle-particle
-    @njit(cache=cache)
+    @kernel
     def pp_contact(i, j, dt_shear, pos, vel, omega, force, torque, mass, radius, amat, bmat,
                    prm, h_par, h_sh, h_cnt, h_par2, h_sh2, h_cnt2, catF, catT, acc, st):
         """One sphere-sphere contact, i < j (the history is stored in row i)."""
@@ -349,7 +358,7 @@ def make_stepper(gravity: bool, friction: bool, rolling: bool, damper: bool, box
             st[S_MAXFN] = abs(fn)
 
     # ------------------------------------------------------------- particle-wall
-    @njit(cache=cache)
+    @kernel
     def pw_contact(i, w, dist, en1, en2, en3, vwx, dt_shear, vel, omega, force, torque, mass,
                    radius, amat, bmat, prm, wsh, catF, catT, catFbox, acc, st, box):
         """Particle i against analytic plane w at distance dist (centre to plane), unit
@@ -431,7 +440,7 @@ def make_stepper(gravity: bool, friction: bool, rolling: bool, damper: bool, box
             st[S_MAXFN] = abs(fn)
 
     # ------------------------------------------------------------- all forces
-    @njit(cache=cache)
+    @kernel
     def compute_forces(dt_shear, hold, pos, vel, omega, force, torque, mass, radius, amat, bmat,
                        box, prm, grid, cellsz, cell_head, cell_fill, cell_items, pcell,
                        h_par, h_sh, h_cnt, h_par2, h_sh2, h_cnt2, wsh, catF, catT, catFbox, acc, st):
@@ -555,7 +564,7 @@ def make_stepper(gravity: bool, friction: bool, rolling: bool, damper: bool, box
                 box[B_F] = fb
 
     # ------------------------------------------------------------- tally powers
-    @njit(cache=cache)
+    @kernel
     def sample_powers(hold, vel, omega, box, prm, catF, catT, catFbox, pw):
         """Power delivered by each mechanism at the current (full-step) velocities."""
         if SRC == 0:           # never: see SRC above
@@ -591,7 +600,7 @@ def make_stepper(gravity: bool, friction: bool, rolling: bool, damper: bool, box
                 # walls on particles: -(reaction on the box), times the wall velocity
                 pw[A_INPUT] = -box[B_REACT] * V
 
-    @njit(cache=cache)
+    @kernel
     def setup(hold, pos, vel, omega, force, torque, mass, radius, amat, bmat, box, prm, grid,
               cellsz, cell_head, cell_fill, cell_items, pcell, h_par, h_sh, h_cnt, h_par2, h_sh2,
               h_cnt2, wsh, catF, catT, catFbox, acc, st, plast):
@@ -602,7 +611,7 @@ def make_stepper(gravity: bool, friction: bool, rolling: bool, damper: bool, box
                        h_cnt, h_par2, h_sh2, h_cnt2, wsh, catF, catT, catFbox, acc, st)
         sample_powers(hold, vel, omega, box, prm, catF, catT, catFbox, plast)
 
-    @njit(cache=cache)
+    @kernel
     def run_steps(nsteps, hold, pos, vel, omega, force, torque, mass, inv_mass, inv_inertia,
                   radius, amat, bmat, box, prm, grid, cellsz, cell_head, cell_fill, cell_items,
                   pcell, h_par, h_sh, h_cnt, h_par2, h_sh2, h_cnt2, wsh, catF, catT, catFbox,
@@ -662,6 +671,4 @@ def make_stepper(gravity: bool, friction: bool, rolling: bool, damper: bool, box
             if st[S_OVERFLOW] != 0.0:
                 return
 
-    for f in (pp_contact, pw_contact, compute_forces, sample_powers, setup, run_steps):
-        _stable_identity(f, f.py_func.__name__, KEY)
     return Kernels(setup, run_steps, compute_forces, pp_contact, pw_contact, sample_powers)
