@@ -1,0 +1,33 @@
+# The tiny end-to-end configuration of CI (tests/test_workflow.py): every stage of the
+# pipeline on every landed engine, in a few minutes on 2 cores. Not physics: a stiff,
+# light box (100 Hz) with a few spheres, so a 0.05 s run holds 5 periods and decays.
+#   snakemake --directory .test --cores 2        (or the test, in a temporary directory)
+studies:
+  - .test/config/studies/tiny.yaml
+engines: [reference, liggghts, yade]
+skip_unavailable_engines: true
+seeds: [1, 2]
+overrides:
+  numerics.timestep_fraction: 0.25
+engine_options:
+  liggghts: {mpi: 1}
+  yade: {threads: 1}
+metrics:
+  threshold: null
+calibration:
+  enabled: true
+  engine: reference
+  parameter: container.damper
+  bracket: [0.0, 8.0]
+  seeds: [1]
+  tolerance: 0.05
+  max_evaluations: 6
+crosscheck:
+  reference: reference
+  z: 2.0
+  floor: 0.02
+verification:
+  enabled: true
+  scene: config/scenes/single_drop.yaml
+  restitution: [0.7]
+  tolerance: 0.02

@@ -1,0 +1,60 @@
+# What the pipeline runs: `snakemake` (profile profiles/default) reads this file.
+# Validated against workflow/schemas/config.schema.yaml. SI units (s, m, kg, N).
+# Relative paths are looked up in the working directory first, then in the repository.
+
+# Case tables: each names a base scene and its studies (cases = overrides of the scene).
+studies:
+  - config/studies/paper.yaml
+
+# Engines to run every case on; `reference` (the in-house numba DEM) must be one of them
+# (it is the cross-check's yardstick and the calibration's solver).
+engines: [reference, liggghts, yade]
+# true: leave out (with a warning) an engine whose adapter cannot be imported here.
+skip_unavailable_engines: false
+
+# Packing seeds: every case runs once per seed on every engine. DEM packings are chaotic,
+# so the spread over seeds is the yardstick of every comparison.
+seeds: [1, 2, 3]
+
+# Scene overrides applied to every case after the study's own (dotted keys).
+# Assumption: a step of 0.2 of the critical step (eq. 8 with the tangential mode), about
+# 30 % of the Rayleigh time and ~20 steps per Hertz contact, within the usual 10-40 %-of-
+# Rayleigh range of DEM practice; it halves the cost of the scene default (0.1).
+overrides:
+  numerics.timestep_fraction: 0.2
+
+# Options handed to the engine adapter's run() per engine (threads of a job = mpi or threads).
+engine_options:
+  liggghts: {mpi: 1}
+  yade: {threads: 1}
+
+metrics:
+  # Decay threshold, fraction of the initial amplitude; null = config/metrics.yaml (0.05).
+  threshold: null
+
+# Fit of ONE assumed parameter per study, with the reference solver, so that the study's
+# `fit` case matches the paper's simulated decay time; the other cases are predictions.
+calibration:
+  enabled: true
+  engine: reference
+  parameter: container.damper      # N s/m, the box damper C (stand-in for rail friction)
+  bracket: [0.0, 0.6]              # C = 0.6 N s/m is a damping ratio of 4.7 % on the box alone
+  seeds: [1, 2]                    # the fit matches the mean over these packing seeds
+  tolerance: 0.03                  # stop when |decay time - target| < 3 % of the target
+  max_evaluations: 10
+
+# Engine agreement with the reference, judged against the seed spread: an engine agrees
+# on a case when |mean - reference mean| <= z * standard error of that difference
+# (from the seeds' standard deviations), or <= floor x the reference mean if that is larger.
+crosscheck:
+  reference: reference
+  z: 2.0
+  floor: 0.02
+
+# Single-contact verification: one sphere dropped on the floor; the achieved restitution
+# (from the energy lost in the bounce) must equal the scene's, on every engine.
+verification:
+  enabled: true
+  scene: config/scenes/single_drop.yaml
+  restitution: [0.5, 0.7, 0.9]
+  tolerance: 0.02                  # absolute, on the achieved coefficient

@@ -1,0 +1,214 @@
+"""From runs to tables: one row per run (metrics flattened), then mean and spread over the
+packing seeds per study x case x engine.
+
+Dissipation is grouped as the paper discusses it (section 2, eq. 5-7):
+- collision = normal viscous damping (e_diss_normal), the paper's impact loss
+  1/2 m* (1 - e^2) |dv|^2;
+- friction = tangential damping + Coulomb slip + rolling (e_diss_tangential +
+  e_diss_friction + e_diss_rolling), the paper's mu |F_n * slip|;
+- particle-particle vs particle-wall (e_diss_pp, e_diss_pw), and the box damper C.
+Each as a fraction of the total dissipation; NaN where the engine does not report it
+(a trace column that is absent stays absent, never zero).
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from .scene import Scene, load_scene
+from .studies import dotted_get
+
+MECHANISM_KEYS = ["damper", "normal", "tangential", "friction", "rolling", "pp", "pw"]
+FRACTIONS = ["collision", "friction", "damper", "pp", "pw"]
+
+
+def dissipation_fractions(metrics: dict) -> dict:
+    """Fractions of the total dissipation by group (NaN where not reported)."""
+    d = metrics.get("dissipation") or {}
+    total = metrics.get("e_diss_total")
+    nan = math.nan
+    if not total or not math.isfinite(total) or total <= 0:
+        return {f"frac_{k}": nan for k in FRACTIONS}
+    friction_parts = [d[k] for k in ("tangential", "friction", "rolling") if k in d]
+    return {
+        "frac_collision": d["normal"] / total if "normal" in d else nan,
+        "frac_friction": sum(friction_parts) / total if friction_parts else nan,
+        "frac_damper": d["damper"] / total if "damper" in d else nan,
+        "frac_pp": d["pp"] / total if "pp" in d else nan,
+        "frac_pw": d["pw"] / total if "pw" in d else nan,
+    }
+
+
+def cost(metrics: dict, meta: dict) -> dict:
+    """Wall-clock of a run (startup and compilation included) and the engine's cost per
+    time step: the engine's own figure if its sidecar gives one (`us_per_step`, also under
+    `solver_info`), else wall-clock over all steps (settling included)."""
+    info = meta.get("solver_info") if isinstance(meta.get("solver_info"), dict) else {}
+    steps = (metrics.get("steps") or 0) + (meta.get("settle_steps") or info.get("settle_steps") or 0)
+    wall = metrics.get("wall_seconds")
+    own = meta.get("us_per_step", info.get("us_per_step"))
+    if own is None and steps and wall is not None:
+        own = 1e6 * wall / steps
+    return {"total_steps": steps, "us_per_step": math.nan if own is None else float(own)}
+
+
+def run_row(metrics: dict, scene: Scene | None = None, *, parameter: str | None = None, meta: dict | None = None,
+            **keys) -> dict:
+    """One run as a flat row: the identifying keys, scalar metrics, dissipation by
+    mechanism (J) and by group (fractions), cost, and the scene's fill."""
+    row = dict(keys)
+    for k in ("decay_time", "threshold", "initial_amplitude", "period", "duration", "energy_initial",
+              "energy_final", "e_diss_total", "e_diss_3periods", "balance_residual_max", "max_overlap_ratio",
+              "wall_seconds", "steps", "dt"):
+        v = metrics.get(k)
+        row[k] = math.nan if v is None else v
+    row["decayed"] = bool(math.isfinite(row["decay_time"]))
+    d = metrics.get("dissipation") or {}
+    for k in MECHANISM_KEYS:
+        row[f"diss_{k}"] = d.get(k, math.nan)
+    row.update(dissipation_fractions(metrics))
+    row.update(cost(metrics, meta or {}))
+    if scene is not None:
+        row["n_particles"] = scene.particles.count
+        row["fill_mass"] = scene.particles.total_mass
+        row["mass_ratio"] = scene.mass_ratio
+        if parameter:
+            row["parameter"] = parameter
+            row["parameter_value"] = dotted_get(scene.model_dump(mode="json"), parameter)
+    return row
+
+
+def metrics_table(rows: list[dict]) -> pd.DataFrame:
+    return pd.DataFrame(rows)
+
+
+def seed_stats(runs: pd.DataFrame) -> pd.DataFrame:
+    """Mean and spread over seeds per study x case x engine.
+
+    decay_time_mean is over the seeds that decayed within the run; n_decayed says how many
+    did (a case whose seeds did not all decay is censored: its true mean is larger)."""
+    keys = ["study", "case", "engine"]
+    out = []
+    for (study, case, engine), g in runs.groupby(keys, sort=False):
+        t = g["decay_time"].to_numpy(dtype=float)
+        ok = t[np.isfinite(t)]
+        row = {"study": study, "case": case, "engine": engine, "n_seeds": len(g), "n_decayed": len(ok)}
+        row["decay_time_mean"] = float(ok.mean()) if len(ok) else math.nan
+        row["decay_time_std"] = float(ok.std(ddof=1)) if len(ok) > 1 else math.nan
+        row["decay_time_min"] = float(ok.min()) if len(ok) else math.nan
+        row["decay_time_max"] = float(ok.max()) if len(ok) else math.nan
+        for col in ["e_diss_total", *[f"frac_{k}" for k in FRACTIONS], "wall_seconds", "us_per_step", "n_particles",
+                    "mass_ratio", "parameter_value", "dt", "steps", "duration"]:
+            if col in g:
+                row[col if col != "wall_seconds" else "wall_seconds_mean"] = float(g[col].mean())
+        row["balance_residual_max"] = float(g["balance_residual_max"].max())
+        if "parameter" in g:
+            row["parameter"] = g["parameter"].iloc[0]
+        out.append(row)
+    return pd.DataFrame(out)
+
+
+def study_runs(study: str, cases: list[str], engines: list[str], seeds: list[int], run_dir: str, scene_file: str,
+               threshold: float | None = None, parameter: str | None = None) -> tuple[pd.DataFrame, list[dict]]:
+    """Metrics of every run of one study, recomputed from the traces at `threshold`.
+    `run_dir` and `scene_file` are format strings with {study}, {case}, {engine}, {seed}."""
+    from .runner import case_metrics
+    from .trace import read_trace
+
+    rows, full = [], []
+    for case in cases:
+        for seed in seeds:
+            scene = load_scene(scene_file.format(study=study, case=case, seed=seed))
+            for engine in engines:
+                path = Path(run_dir.format(study=study, case=case, engine=engine, seed=seed))
+                trace = read_trace(path)
+                m = case_metrics(scene, trace, threshold)
+                keys = {"study": study, "case": case, "engine": engine, "seed": seed}
+                rows.append(run_row(m, scene, parameter=parameter, meta=trace.meta, **keys))
+                full.append({**keys, "metrics": m})
+    return pd.DataFrame(rows), full
+
+
+def annotate(cases: pd.DataFrame, info: dict) -> pd.DataFrame:
+    """Add the study table's labels, paper values and roles (fitted / predicted)."""
+    def get(row, key):
+        return info[row["study"]]["cases"][row["case"]][key]
+
+    cases = cases.copy()
+    for key in ("label", "role", "paper_simulated", "paper_measured"):
+        cases[key] = [get(r, key) for _, r in cases.iterrows()]
+    return cases
+
+
+def summary_table(cases: pd.DataFrame, agreement: pd.DataFrame, trend: pd.DataFrame) -> pd.DataFrame:
+    """results/summary.csv: one row per study x case x engine, with the paper's values, the
+    seed statistics, the agreement with the reference and the study's trend per engine."""
+    keys = ["study", "case", "engine"]
+    agree_cols = ["reference_mean", "difference", "relative_difference", "tolerance", "ratio_to_spread",
+                  "agrees_with_reference"]
+    out = cases.merge(agreement[keys + agree_cols], on=keys, how="left")
+    if len(trend):
+        out = out.merge(trend[["study", "engine", "trend_matches_paper", "kendall_tau", "order", "paper_order"]],
+                        on=["study", "engine"], how="left")
+    out["relative_to_paper_simulated"] = out["decay_time_mean"] / out["paper_simulated"] - 1.0
+    first = ["study", "case", "label", "role", "engine", "n_seeds", "n_decayed", "decay_time_mean", "decay_time_std",
+             "decay_time_min", "decay_time_max", "paper_simulated", "paper_measured", "relative_to_paper_simulated"]
+    return out[[c for c in first if c in out] + [c for c in out.columns if c not in first]]
+
+
+def table2(summary: pd.DataFrame, info: dict, engines: list[str]) -> pd.DataFrame:
+    """The paper's Table 2 side by side with each engine's mean and spread over seeds, and
+    whether the study's rank order matches the paper's (per engine)."""
+    rows = []
+    for study, s in info.items():
+        for case, c in s["cases"].items():
+            row = {"study": study, "case": c["label"], "role": c["role"],
+                   "paper_simulated": c["paper_simulated"], "paper_measured": c["paper_measured"]}
+            for e in engines:
+                sel = summary[(summary["study"] == study) & (summary["case"] == case) & (summary["engine"] == e)]
+                if not len(sel):
+                    continue
+                r = sel.iloc[0]
+                row[f"{e}_mean"] = r["decay_time_mean"]
+                row[f"{e}_std"] = r["decay_time_std"]
+                row[f"{e}_decayed"] = f"{int(r['n_decayed'])}/{int(r['n_seeds'])}"
+                if e != "reference" and "agrees_with_reference" in r:
+                    row[f"{e}_agrees"] = bool(r["agrees_with_reference"])
+                if "trend_matches_paper" in r:
+                    row[f"{e}_trend_matches"] = r["trend_matches_paper"]
+            rows.append(row)
+    return pd.DataFrame(rows)
+
+
+def table2_html(t2: pd.DataFrame, engines: list[str]) -> str:
+    """Table 2 as a small HTML page (mean +- std (decayed seeds), trend per study)."""
+    def fmt(m, s):
+        if not isinstance(m, float) or not math.isfinite(m):
+            return "not decayed"
+        return f"{m:.2f} &plusmn; {s:.2f}" if isinstance(s, float) and math.isfinite(s) else f"{m:.2f}"
+
+    head = ["study", "case", "role", "paper simulated (s)", "paper measured (s)"]
+    head += [f"{e} (s)" for e in engines] + [f"{e} trend = paper" for e in engines]
+    lines = ["<html><head><meta charset='utf-8'><style>td,th{padding:2px 8px;border-bottom:1px solid #ccc}"
+             "table{border-collapse:collapse;font-family:sans-serif;font-size:13px}</style></head><body>",
+             "<p>Decay time to the threshold, mean &plusmn; standard deviation over packing seeds "
+             "(n decayed/n seeds). Trend: the study's rank order of cases equals the paper's.</p>",
+             "<table><tr>" + "".join(f"<th>{h}</th>" for h in head) + "</tr>"]
+    for _, r in t2.iterrows():
+        cells = [r["study"], r["case"], r["role"], _num(r["paper_simulated"]), _num(r["paper_measured"])]
+        for e in engines:
+            cells.append(f"{fmt(r.get(f'{e}_mean'), r.get(f'{e}_std'))} ({r.get(f'{e}_decayed', '-')})")
+        for e in engines:
+            v = r.get(f"{e}_trend_matches")
+            cells.append("yes" if v is True else "no" if v is False else "-")
+        lines.append("<tr>" + "".join(f"<td>{c}</td>" for c in cells) + "</tr>")
+    lines.append("</table></body></html>")
+    return "\n".join(lines) + "\n"
+
+
+def _num(v) -> str:
+    return f"{v:.2f}" if isinstance(v, (int, float)) and math.isfinite(v) else "-"

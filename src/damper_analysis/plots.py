@@ -1,0 +1,249 @@
+"""The report's figures (matplotlib, PNG). Each function takes tables the pipeline wrote
+and a path; none computes physics beyond the metrics module's peak envelope."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import pandas as pd  # noqa: E402
+
+from .metrics import peaks  # noqa: E402
+
+ENGINE_COLORS = {"reference": "tab:blue", "liggghts": "tab:orange", "yade": "tab:green"}
+PAPER_SIM, PAPER_MEAS = "black", "0.55"
+
+
+def _color(engine: str) -> str:
+    return ENGINE_COLORS.get(engine, "tab:purple")
+
+
+def _save(fig, out: str | Path) -> None:
+    Path(out).parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(out, dpi=110, bbox_inches="tight")
+    plt.close(fig)
+
+
+def envelope(t: np.ndarray, x: np.ndarray, grid: np.ndarray) -> np.ndarray:
+    """The peak envelope of |x| (half-cycle peaks, linearly interpolated) on a time grid;
+    NaN beyond the last peak."""
+    tp, ap = peaks(t, x)
+    if len(tp) < 2:
+        return np.full_like(grid, np.nan)
+    return np.interp(grid, tp, ap, right=np.nan)
+
+
+def decay_grid(traces: dict, info: dict, study: str, engines: list[str], seeds: list[int],
+               runs: pd.DataFrame, out: str | Path) -> None:
+    """Box displacement against time like the paper's figures 3-5: one panel per case
+    (columns) and engine (rows); thin lines are the seeds, the thick line the mean peak
+    envelope and the band its min-max over seeds. Dashed: the paper's simulated decay time;
+    dotted: this engine's mean decay time; grey band: the decay threshold.
+
+    traces: {(case, engine, seed): DataFrame with t, box_x}."""
+    cases = list(info[study]["cases"])
+    fig, axes = plt.subplots(len(engines), len(cases), figsize=(3.2 * len(cases), 2.3 * len(engines)),
+                             sharex=True, sharey=True, squeeze=False)
+    for i, engine in enumerate(engines):
+        for j, case in enumerate(cases):
+            ax = axes[i][j]
+            c = info[study]["cases"][case]
+            tabs = [traces[(case, engine, s)] for s in seeds if (case, engine, s) in traces]
+            if not tabs:
+                continue
+            t_end = min(tab["t"].iloc[-1] for tab in tabs)
+            grid = np.linspace(0.0, t_end, 600)
+            envs = []
+            for tab in tabs:
+                t, x = tab["t"].to_numpy(), tab["box_x"].to_numpy()
+                ax.plot(t, 1e3 * x, lw=0.4, color=_color(engine), alpha=0.45)
+                envs.append(envelope(t, x, grid))
+            envs = np.array(envs)
+            with np.errstate(all="ignore"):
+                mean = np.nanmean(envs, axis=0)
+            ax.fill_between(grid, 1e3 * np.nanmin(envs, axis=0), 1e3 * np.nanmax(envs, axis=0),
+                            color=_color(engine), alpha=0.25, lw=0)
+            ax.plot(grid, 1e3 * mean, color=_color(engine), lw=1.6)
+            sel = runs[(runs["study"] == study) & (runs["case"] == case) & (runs["engine"] == engine)]
+            if len(sel):
+                thr = float(sel["threshold"].iloc[0]) * float(sel["initial_amplitude"].iloc[0])
+                ax.axhspan(-1e3 * thr, 1e3 * thr, color="0.85", lw=0, zorder=0)
+                td = sel["decay_time"].to_numpy(dtype=float)
+                if np.isfinite(td).any():
+                    ax.axvline(np.nanmean(td), color=_color(engine), ls=":", lw=1.2)
+            if c.get("paper_simulated"):
+                ax.axvline(c["paper_simulated"], color=PAPER_SIM, ls="--", lw=1.0)
+            if i == 0:
+                role = " (fitted)" if c.get("role") == "fitted" else ""
+                ax.set_title(f"{c['label']}{role}", fontsize=9)
+            if j == 0:
+                ax.set_ylabel(f"{engine}\nbox x (mm)", fontsize=8)
+            if i == len(engines) - 1:
+                ax.set_xlabel("t (s)", fontsize=8)
+            ax.tick_params(labelsize=7)
+    fig.suptitle(f"{info[study]['title']}: box displacement, seeds (thin), mean envelope (thick); "
+                 "paper decay time dashed, engine's dotted", fontsize=9)
+    fig.tight_layout()
+    _save(fig, out)
+
+
+def _case_positions(summary: pd.DataFrame, info: dict):
+    """x positions of every study's cases, grouped by study with a gap."""
+    pos, ticks, labels, x = {}, [], [], 0.0
+    for study in info:
+        for case in info[study]["cases"]:
+            pos[(study, case)] = x
+            ticks.append(x)
+            c = info[study]["cases"][case]
+            labels.append(f"{c['label']}{' *' if c.get('role') == 'fitted' else ''}")
+            x += 1.0
+        x += 0.8
+    return pos, ticks, labels
+
+
+def table2_plot(summary: pd.DataFrame, info: dict, engines: list[str], out: str | Path) -> None:
+    """Table 2 side by side: the paper's simulated and measured decay times, and each
+    engine's mean with the min-max over seeds (* = the fitted case)."""
+    pos, ticks, labels = _case_positions(summary, info)
+    fig, ax = plt.subplots(figsize=(max(7, 0.75 * len(ticks) + 2), 4))
+    for (study, case), x in pos.items():
+        c = info[study]["cases"][case]
+        if c.get("paper_simulated"):
+            ax.plot(x - 0.3, c["paper_simulated"], "s", color=PAPER_SIM, ms=5)
+        if c.get("paper_measured"):
+            ax.plot(x - 0.3, c["paper_measured"], "^", color=PAPER_MEAS, ms=5)
+    width = 0.5 / max(len(engines), 1)
+    for k, engine in enumerate(engines):
+        sel = summary[summary["engine"] == engine]
+        for _, r in sel.iterrows():
+            x = pos[(r["study"], r["case"])] - 0.1 + k * width
+            m = r["decay_time_mean"]
+            if math.isfinite(m):
+                lo, hi = m - r["decay_time_min"], r["decay_time_max"] - m
+                ax.errorbar(x, m, yerr=[[lo], [hi]], fmt="o", color=_color(engine), ms=4, capsize=2)
+    ax.plot([], [], "s", color=PAPER_SIM, label="paper, simulated")
+    ax.plot([], [], "^", color=PAPER_MEAS, label="paper, measured")
+    for engine in engines:
+        ax.plot([], [], "o", color=_color(engine), label=f"{engine} (mean, min-max over seeds)")
+    ax.set_xticks(ticks, labels, rotation=30, ha="right", fontsize=8)
+    x0 = 0.0
+    for study in info:
+        n = len(info[study]["cases"])
+        ax.text(x0 + (n - 1) / 2, 1.02, study, transform=ax.get_xaxis_transform(), ha="center", fontsize=9)
+        x0 += n + 0.8
+    ax.set_ylabel("decay time (s)")
+    ax.set_ylim(bottom=0)
+    ax.legend(fontsize=7, loc="upper left", ncol=2)
+    ax.set_title("Table 2 side by side (* fitted case; the others are predictions)", fontsize=9, pad=16)
+    _save(fig, out)
+
+
+def dissipation_plot(summary: pd.DataFrame, info: dict, engines: list[str], out: str | Path) -> None:
+    """Where the energy goes: fractions of the total dissipation by collision (normal
+    damping), friction (tangential damping, slip, rolling) and the box damper; and by
+    particle-particle vs particle-wall contacts, per case and engine (blank: not reported)."""
+    rows = [(s, c, e) for s in info for c in info[s]["cases"] for e in engines]
+    idx = summary.set_index(["study", "case", "engine"])
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 0.22 * len(rows) + 1.5), sharey=True)
+    y = np.arange(len(rows))[::-1]
+    groups1 = [("frac_collision", "collision (normal)", "tab:red"), ("frac_friction", "friction (tangential)", "tab:olive"),
+               ("frac_damper", "box damper C", "tab:gray")]
+    groups2 = [("frac_pp", "particle-particle", "tab:purple"), ("frac_pw", "particle-wall", "tab:cyan")]
+    for ax, groups in ((a1, groups1), (a2, groups2)):
+        left = np.zeros(len(rows))
+        for col, label, color in groups:
+            vals = np.array([idx.loc[r, col] if r in idx.index and col in idx.columns else np.nan for r in rows], dtype=float)
+            v = np.nan_to_num(vals)
+            ax.barh(y, v, left=left, color=color, label=label, height=0.8)
+            left += v
+        ax.set_xlim(0, 1.0)
+        ax.set_xlabel("fraction of dissipated energy")
+        ax.legend(fontsize=7, loc="lower right")
+    a1.set_yticks(y, [f"{s}/{info[s]['cases'][c]['label']} {e}" for s, c, e in rows], fontsize=7)
+    a1.set_title("by mechanism", fontsize=9)
+    a2.set_title("by contact type (of the contact dissipation)", fontsize=9)
+    fig.tight_layout()
+    _save(fig, out)
+
+
+def agreement_plot(agreement: pd.DataFrame, info: dict, engines: list[str], reference: str, out: str | Path) -> None:
+    """Each engine's decay time relative to the reference on every case, with the
+    tolerance from the seed spread (a case agrees when its dot lies inside its bar)."""
+    pos, ticks, labels = _case_positions(agreement, info)
+    fig, ax = plt.subplots(figsize=(max(7, 0.75 * len(ticks) + 2), 3.6))
+    others = [e for e in engines if e != reference]
+    for k, engine in enumerate(others):
+        sel = agreement[agreement["engine"] == engine]
+        for _, r in sel.iterrows():
+            x = pos[(r["study"], r["case"])] + (k - (len(others) - 1) / 2) * 0.25
+            ref = r["reference_mean"]
+            if not math.isfinite(ref) or ref == 0:
+                continue
+            tol = 100 * r["tolerance"] / ref
+            ax.bar(x, 2 * tol, bottom=-tol, width=0.2, color=_color(engine), alpha=0.25)
+            d = 100 * r["relative_difference"]
+            if math.isfinite(d):
+                ax.plot(x, d, "o" if r["agrees_with_reference"] else "x", color=_color(engine), ms=5)
+    for engine in others:
+        ax.plot([], [], "o", color=_color(engine), label=f"{engine} (x: outside the tolerance)")
+    ax.axhline(0, color=_color(reference), lw=1)
+    ax.set_xticks(ticks, labels, rotation=30, ha="right", fontsize=8)
+    ax.set_ylabel(f"decay time vs {reference} (%)")
+    ax.legend(fontsize=7)
+    ax.set_title("Engine agreement with the reference; bars: tolerance from the seed spread", fontsize=9)
+    _save(fig, out)
+
+
+def cost_plot(runs: pd.DataFrame, engines: list[str], out: str | Path) -> None:
+    """Wall-clock cost per time step against the number of spheres, per engine."""
+    fig, ax = plt.subplots(figsize=(5, 3.5))
+    for engine in engines:
+        sel = runs[runs["engine"] == engine]
+        ax.plot(sel["n_particles"], sel["us_per_step"], "o", color=_color(engine), label=engine, ms=4, alpha=0.7)
+    ax.set_yscale("log")
+    ax.set_xlabel("number of spheres")
+    ax.set_ylabel("wall-clock per step (us)")
+    ax.legend(fontsize=8)
+    ax.set_title("Cost of one time step (settling included)", fontsize=9)
+    _save(fig, out)
+
+
+def calibration_plot(records: dict, out: str | Path) -> None:
+    """Each study's calibration: mean decay time of the fit case at every trial value."""
+    n = max(len(records), 1)
+    fig, axes = plt.subplots(1, n, figsize=(3.6 * n, 3), squeeze=False)
+    for ax, (study, rec) in zip(axes[0], records.items()):
+        ev = sorted(rec["evaluations"], key=lambda e: e["value"])
+        xs = [e["value"] for e in ev]
+        ys = [e["mean"] if math.isfinite(e["mean"]) else np.nan for e in ev]
+        ax.plot(xs, ys, "o-", color="tab:blue", ms=4)
+        for e in ev:
+            ax.plot([e["value"]] * len(e["decay_times"]), e["decay_times"], ".", color="0.6", ms=3)
+        ax.axhline(rec["target_decay_time"], color=PAPER_SIM, ls="--", lw=1)
+        ax.axvline(rec["value"], color="tab:red", ls=":", lw=1)
+        status = "" if rec.get("converged") else " (NOT converged)"
+        ax.set_title(f"{study}: {rec['case']}{status}", fontsize=9)
+        ax.set_xlabel(rec["parameter"], fontsize=8)
+        ax.set_ylabel("decay time (s)", fontsize=8)
+    fig.tight_layout()
+    _save(fig, out)
+
+
+def verification_plot(table: pd.DataFrame, engines: list[str], out: str | Path) -> None:
+    """Single drop: achieved restitution against the scene's, per engine."""
+    fig, ax = plt.subplots(figsize=(4, 3.5))
+    lo, hi = table["target"].min() - 0.05, min(1.0, table["target"].max() + 0.05)
+    ax.plot([lo, hi], [lo, hi], color="0.6", lw=1)
+    for k, engine in enumerate(engines):
+        sel = table[table["engine"] == engine]
+        ax.plot(sel["target"] + (k - 1) * 0.004, sel["achieved"], "o", color=_color(engine), label=engine, ms=5)
+    ax.set_xlabel("scene restitution")
+    ax.set_ylabel("achieved restitution")
+    ax.legend(fontsize=8)
+    ax.set_title("Single drop on the floor", fontsize=9)
+    _save(fig, out)

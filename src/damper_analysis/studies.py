@@ -1,0 +1,203 @@
+"""Case tables: studies of a base scene, each a set of cases given as scene overrides.
+
+A study file (config/studies/*.yaml, schema workflow/schemas/study.schema.yaml) names a
+base scene and, per study, a few cases. Each case is the base scene with the study's and
+the case's overrides (nested or dotted keys, as `load_scene` takes them); the pipeline
+runs every case on every engine for several packing seeds. A case may carry the paper's
+values (`paper: {simulated, measured}`, decay times in s) and a study may name the case
+the calibration fits (`fit:`); its other cases are predictions.
+
+Override order, later wins: study, case, the pipeline config's `overrides` (e.g. a shorter
+run), the packing seed, and last the calibrated value of the one fitted parameter.
+Relative paths in a study file are relative to that file.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from .scene import Scene, deep_merge, load_scene
+
+SEED_KEY = "particles.seed"
+
+
+class StudyError(ValueError):
+    """A study table that cannot be expanded; the message names the study and case."""
+
+
+@dataclass(frozen=True)
+class Case:
+    """One row of a study: its overrides of the base scene and what the paper reports."""
+
+    study: str
+    name: str
+    label: str
+    overrides: dict
+    paper_simulated: float | None = None
+    paper_measured: float | None = None
+
+    @property
+    def key(self) -> str:
+        return f"{self.study}/{self.name}"
+
+
+@dataclass(frozen=True)
+class Study:
+    """A set of cases varying one thing (e.g. the number of spheres)."""
+
+    name: str
+    title: str
+    variable: str
+    base: Path
+    cases: dict[str, Case]
+    fit: str | None = None
+    fit_target: float | None = None
+    description: str = ""
+
+    def case(self, name: str) -> Case:
+        if name not in self.cases:
+            raise StudyError(f"study {self.name!r} has no case {name!r}; it has: {', '.join(self.cases)}")
+        return self.cases[name]
+
+    @property
+    def target(self) -> float | None:
+        """The decay time (s) the calibration fits on the `fit` case: `fit_target` if
+        given, else the paper's simulated value of that case."""
+        if self.fit is None:
+            return None
+        return self.fit_target if self.fit_target is not None else self.cases[self.fit].paper_simulated
+
+    def role(self, case: str) -> str:
+        """'fitted' for the case the calibration matched to the paper, else 'predicted'."""
+        return "fitted" if case == self.fit else "predicted"
+
+    def paper_order(self) -> list[str] | None:
+        """Cases sorted by the paper's simulated decay time (the trend to reproduce)."""
+        values = {n: c.paper_simulated for n, c in self.cases.items()}
+        if any(v is None for v in values.values()):
+            return None
+        return sorted(values, key=values.get)
+
+
+@dataclass(frozen=True)
+class StudyTable:
+    """A whole study file."""
+
+    path: Path
+    studies: dict[str, Study]
+    assumptions: dict[str, str] = field(default_factory=dict)
+
+    def study(self, name: str) -> Study:
+        if name not in self.studies:
+            raise StudyError(f"no study {name!r} in {self.path}; it has: {', '.join(self.studies)}")
+        return self.studies[name]
+
+
+def _relative_to(path: str, anchor: Path) -> Path:
+    p = Path(path)
+    return p if p.is_absolute() else anchor.parent / p
+
+
+def study_table(path: str | Path) -> StudyTable:
+    """Read a study file; raises StudyError for a missing base scene or fit case."""
+    path = Path(path)
+    try:
+        raw = yaml.safe_load(path.read_text())
+    except OSError as err:
+        raise StudyError(f"cannot read study file {path}: {err.strerror}") from None
+    if not isinstance(raw, dict) or "studies" not in raw:
+        raise StudyError(f"study file {path}: needs a top-level `studies:` mapping")
+    default_base = raw.get("base")
+    studies = {}
+    for sname, s in raw["studies"].items():
+        base_text = s.get("base", default_base)
+        if base_text is None:
+            raise StudyError(f"study {sname!r} in {path}: no base scene (give `base:` at the top or in the study)")
+        base = _relative_to(base_text, path)
+        if not base.is_file():
+            raise StudyError(f"study {sname!r} in {path}: base scene {base} does not exist")
+        common = s.get("overrides") or {}
+        cases = {}
+        for cname, c in s["cases"].items():
+            paper = c.get("paper") or {}
+            cases[cname] = Case(
+                study=sname, name=cname, label=str(c.get("label", cname)),
+                overrides=deep_merge(dict(common), c.get("overrides") or {}),
+                paper_simulated=paper.get("simulated"), paper_measured=paper.get("measured"),
+            )
+        fit = s.get("fit")
+        if fit is not None and fit not in cases:
+            raise StudyError(f"study {sname!r} in {path}: fit case {fit!r} is not one of its cases ({', '.join(cases)})")
+        study = Study(name=sname, title=s.get("title", sname), variable=s.get("variable", sname), base=base,
+                      cases=cases, fit=fit, fit_target=s.get("fit_target"), description=s.get("description", ""))
+        if fit is not None and study.target is None:
+            raise StudyError(f"study {sname!r} in {path}: fit case {fit!r} has no paper.simulated and no fit_target is given")
+        studies[sname] = study
+    return StudyTable(path=path, studies=studies, assumptions=raw.get("assumptions") or {})
+
+
+def merge_tables(paths: list[str | Path]) -> dict[str, Study]:
+    """All studies of several study files; a study name may appear only once."""
+    out: dict[str, Study] = {}
+    for p in paths:
+        for name, study in study_table(p).studies.items():
+            if name in out:
+                raise StudyError(f"study {name!r} is defined twice (again in {p})")
+            out[name] = study
+    return out
+
+
+def case_overrides(case: Case, seed: int, extra: dict | None = None, calibrated: dict | None = None) -> dict:
+    """The overrides of the base scene for one case at one packing seed (see the module
+    docstring for the order). `calibrated` is {dotted parameter: value}."""
+    out = deep_merge({}, case.overrides)
+    if extra:
+        out = deep_merge(out, extra)
+    out = deep_merge(out, {SEED_KEY: int(seed)})
+    if calibrated:
+        out = deep_merge(out, calibrated)
+    return out
+
+
+def resolve_case(study: Study, case: str, seed: int, extra: dict | None = None,
+                 calibrated: dict | None = None) -> Scene:
+    """The validated scene of one case at one seed (raises SceneError naming the field)."""
+    return load_scene(study.base, case_overrides(study.case(case), seed, extra, calibrated))
+
+
+def read_calibration(path: str | Path) -> dict[str, Any]:
+    """The fitted parameter of a calibration file as {dotted key: value}."""
+    data = yaml.safe_load(Path(path).read_text())
+    return {data["parameter"]: data["value"]}
+
+
+def write_resolved_scene(base: str | Path, overrides: dict, out: str | Path, *,
+                         calibration: str | Path | None = None) -> Scene:
+    """Resolve one case (base scene + overrides + the calibrated value, if a calibration
+    file is given), check its time step, and write it with materials inlined: the exact,
+    engine-independent input of every run of that case."""
+    from .scene import dump_scene
+    from .timestep import stable_derived
+
+    extra = read_calibration(calibration) if calibration else {}
+    scene = load_scene(base, deep_merge(dict(overrides), extra) if extra else overrides)
+    stable_derived(scene)  # refuse an unstable step here, before any engine starts
+    out = Path(out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    tmp = out.with_suffix(".part")
+    dump_scene(scene, tmp)
+    tmp.replace(out)
+    return scene
+
+
+def dotted_get(data: dict, key: str) -> Any:
+    """`data['a']['b']` for key 'a.b' (None if absent)."""
+    for part in key.split("."):
+        if not isinstance(data, dict) or part not in data:
+            return None
+        data = data[part]
+    return data

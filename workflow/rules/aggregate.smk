@@ -1,0 +1,102 @@
+# Stages 4-5: aggregate the runs over seeds (mean and spread per case and engine), then
+# cross-check every engine against the reference on every case, judged against the seed
+# spread, and compare each study's trend (rank order) with the paper's. The results land
+# in results/summary.csv (one row per study x case x engine) and Table 2 side by side.
+
+
+rule aggregate:
+    input:
+        metrics=expand("results/metrics/{study}.csv", study=STUDIES),
+        calibration=calibration_files(),
+    output:
+        runs="results/summary/runs.csv",
+        cases="results/summary/cases.csv",
+    params:
+        info=study_info(),
+    log:
+        "logs/aggregate.log",
+    localrule: True
+    conda:
+        "../envs/damper.yaml"
+    script:
+        "../scripts/aggregate.py"
+
+
+rule crosscheck:
+    input:
+        cases="results/summary/cases.csv",
+    output:
+        agreement=report(
+            "results/summary/agreement.csv",
+            caption="../report/agreement.rst",
+            category="3. Engine agreement",
+        ),
+        trend="results/summary/trend.csv",
+    params:
+        info=study_info(),
+        reference=REFERENCE,
+        z=config["crosscheck"]["z"],
+        floor=config["crosscheck"]["floor"],
+    log:
+        "logs/crosscheck.log",
+    localrule: True
+    conda:
+        "../envs/damper.yaml"
+    script:
+        "../scripts/crosscheck.py"
+
+
+rule summary:
+    input:
+        cases="results/summary/cases.csv",
+        agreement="results/summary/agreement.csv",
+        trend="results/summary/trend.csv",
+    output:
+        summary=report(
+            "results/summary.csv",
+            caption="../report/summary.rst",
+            category="1. Summary",
+        ),
+        table2=report(
+            "results/summary/table2.csv",
+            caption="../report/table2.rst",
+            category="1. Summary",
+        ),
+        table2_html=report(
+            "results/summary/table2.html",
+            caption="../report/table2.rst",
+            category="1. Summary",
+        ),
+    params:
+        info=study_info(),
+        engines=ENGINES,
+    log:
+        "logs/summary.log",
+    localrule: True
+    conda:
+        "../envs/damper.yaml"
+    script:
+        "../scripts/summary.py"
+
+
+rule calibration_table:
+    input:
+        calibration_files(),
+    output:
+        table=report(
+            "results/summary/calibration.csv",
+            caption="../report/calibration.rst",
+            category="4. Calibration",
+        ),
+        plot=report(
+            "results/plots/calibration.png",
+            caption="../report/calibration.rst",
+            category="4. Calibration",
+        ),
+    log:
+        "logs/calibration_table.log",
+    localrule: True
+    conda:
+        "../envs/damper.yaml"
+    script:
+        "../scripts/calibration_table.py"

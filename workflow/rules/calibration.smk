@@ -1,0 +1,32 @@
+# Calibration: the ONE assumed parameter `calibration.parameter` is fitted per study with
+# the fast reference solver (a 1-D bracketing search over `calibration.bracket`, mean over
+# `calibration.seeds`) so that the study's `fit` case matches the paper's simulated decay
+# time. Every case of the study then uses the fitted value; all but the fit case are
+# predictions. The trial runs are kept in results/calibration/{study}/.
+
+
+rule calibrate:
+    input:
+        base=base_scene,
+    output:
+        "results/calibration/{study}.yaml",
+    params:
+        overrides=fit_overrides,
+        case=lambda w: STUDIES[w.study].fit,
+        target=lambda w: STUDIES[w.study].target,
+        parameter=CAL.get("parameter"),
+        bracket=CAL.get("bracket"),
+        seeds=CAL.get("seeds"),
+        tolerance=CAL.get("tolerance"),
+        max_evaluations=CAL.get("max_evaluations"),
+        engine=CAL.get("engine"),
+        threshold=config["metrics"]["threshold"],
+        workdir=lambda w, output: os.path.splitext(output[0])[0],
+    log:
+        "logs/calibrate/{study}.log",
+    benchmark:
+        "results/benchmarks/calibrate/{study}.tsv"
+    conda:
+        "../envs/damper.yaml"
+    script:
+        "../scripts/calibrate.py"

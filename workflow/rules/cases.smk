@@ -1,0 +1,21 @@
+# Stage 1: the cases. Each study x case x seed becomes one resolved, validated scene file
+# (materials inlined, overrides and the calibrated value applied), shared by all engines.
+# Its inputs are the base scene and the study's calibration; what makes the case differ
+# from the base is in `params`, so editing one case reruns only that case.
+
+
+rule resolve_scene:
+    input:
+        base=base_scene,
+        calibration=calibration_input,
+    output:
+        SCENE,
+    params:
+        overrides=case_overrides,
+    log:
+        "logs/resolve_scene/{study}/{case}/seed{seed}.log",
+    localrule: True
+    conda:
+        "../envs/damper.yaml"
+    script:
+        "../scripts/resolve_scene.py"

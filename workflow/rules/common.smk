@@ -1,0 +1,205 @@
+# Helpers of the pipeline: config validation, the expansion of study x case x engine x
+# seed, and the input/params functions the rules use. No rules here (snakemake --lint).
+import os
+import warnings
+from pathlib import Path
+
+import yaml
+from snakemake.utils import validate
+
+from damper_analysis import studies as study_tables
+from damper_analysis.engines import get_engine
+
+validate(config, schema="../schemas/config.schema.yaml")
+
+REPO = Path(workflow.basedir)
+
+
+def locate(path):
+    """A config path: as given if it exists from the working directory, else from the
+    repository (so `snakemake --directory elsewhere` finds config/scenes/*)."""
+    if os.path.exists(path):
+        return os.path.normpath(path)
+    candidate = REPO / path
+    if candidate.exists():
+        return str(candidate)
+    raise ValueError(f"config names {path!r}, which exists neither in {os.getcwd()} nor in {REPO}")
+
+
+def workdir_path(path):
+    """A path relative to the working directory when it lies inside it (tidy job lists)."""
+    path = os.path.abspath(path)
+    here = os.getcwd()
+    return os.path.relpath(path, here) if path.startswith(here + os.sep) else path
+
+
+def load_studies():
+    files = [locate(p) for p in config["studies"]]
+    for f in files:
+        validate(yaml.safe_load(Path(f).read_text()), schema="../schemas/study.schema.yaml")
+    return study_tables.merge_tables(files)
+
+
+def available(engine):
+    """Whether the engine's adapter can be imported here (not whether a run would succeed)."""
+    try:
+        get_engine(engine)
+    except Exception as err:  # an adapter not landed, or its engine not installed
+        warnings.warn(f"engine {engine} left out: {err}")
+        return False
+    return True
+
+
+def enabled_engines():
+    engines = list(config["engines"])
+    if config.get("skip_unavailable_engines", False):
+        engines = [e for e in engines if available(e)]
+    reference = config["crosscheck"]["reference"]
+    if reference not in engines:
+        raise ValueError(f"crosscheck.reference {reference!r} must be one of the engines {engines}")
+    return engines
+
+
+STUDIES = load_studies()
+ENGINES = enabled_engines()
+SEEDS = [int(s) for s in config["seeds"]]
+CAL = config["calibration"]
+VER = config["verification"]
+OVERRIDES = config.get("overrides") or {}
+REFERENCE = config["crosscheck"]["reference"]
+# Verification cases: e.g. `e0.7` is the single drop with restitution 0.7.
+VCASES = {f"e{e:g}": float(e) for e in VER.get("restitution", [])} if VER["enabled"] else {}
+
+if CAL["enabled"]:
+    if CAL["parameter"] in OVERRIDES:
+        raise ValueError(f"calibration.parameter {CAL['parameter']} is also in `overrides`; the fit would be overridden")
+    if CAL["engine"] not in ENGINES:
+        raise ValueError(f"calibration.engine {CAL['engine']!r} must be one of the engines {ENGINES}")
+
+
+wildcard_constraints:
+    study="|".join(STUDIES),
+    engine="|".join(ENGINES),
+    seed=r"\d+",
+    case=r"[A-Za-z0-9_]+",
+    vcase=r"e[0-9.]+",
+
+
+# Paths -----------------------------------------------------------------------------------
+RUN = "results/runs/{study}/{case}/{engine}/seed{seed}"
+SCENE = "results/scenes/{study}/{case}/seed{seed}.yaml"
+
+
+def runs_of(study, filename, engines=None):
+    """A file of every run of a study (all cases, engines, seeds)."""
+    s = STUDIES[study]
+    return [
+        f"{RUN}/{filename}".format(study=study, case=c, engine=e, seed=seed)
+        for c in s.cases
+        for e in (engines or ENGINES)
+        for seed in SEEDS
+    ]
+
+
+def scenes_of(study):
+    return [SCENE.format(study=study, case=c, seed=seed) for c in STUDIES[study].cases for seed in SEEDS]
+
+
+def calibrated(study):
+    return CAL["enabled"] and STUDIES[study].fit is not None
+
+
+def calibration_files():
+    return [f"results/calibration/{s}.yaml" for s in STUDIES if calibrated(s)]
+
+
+def verification_runs(filename):
+    return [f"results/verification/{v}/{e}/{filename}" for v in VCASES for e in ENGINES]
+
+
+# Input and params functions ---------------------------------------------------------------
+def base_scene(wildcards):
+    return workdir_path(STUDIES[wildcards.study].base)
+
+
+def calibration_input(wildcards):
+    return f"results/calibration/{wildcards.study}.yaml" if calibrated(wildcards.study) else []
+
+
+def case_overrides(wildcards):
+    """Everything that makes this case at this seed differ from the base scene, as params:
+    editing one case in a study file changes only that case's params (and reruns it)."""
+    case = STUDIES[wildcards.study].case(wildcards.case)
+    return study_tables.case_overrides(case, int(wildcards.seed), OVERRIDES)
+
+
+def fit_overrides(wildcards):
+    """The fit case's overrides without a seed (the calibration sets its own seeds)."""
+    s = STUDIES[wildcards.study]
+    return study_tables.deep_merge(dict(s.cases[s.fit].overrides), OVERRIDES)
+
+
+def engine_options(wildcards):
+    return dict((config.get("engine_options") or {}).get(wildcards.engine) or {})
+
+
+def engine_threads(wildcards):
+    """Cores a run occupies: LIGGGHTS' MPI ranks or YADE's threads, else one."""
+    opts = engine_options(wildcards)
+    return int(opts.get("mpi") or opts.get("threads") or 1)
+
+
+def mpi_tasks(wildcards):
+    opts = engine_options(wildcards)
+    return int(opts.get("mpi") or 1)
+
+
+def mpi_launcher(wildcards):
+    """The slurm executor's `mpi` resource: set only for a multi-rank LIGGGHTS run (the
+    adapter itself starts `mpirun -np N`, which takes the tasks slurm allocated)."""
+    return "mpirun" if mpi_tasks(wildcards) > 1 else ""
+
+
+def verification_overrides(wildcards):
+    e = VCASES[wildcards.vcase]
+    return {"contact.restitution": {"particle_particle": e, "particle_wall": e}}
+
+
+def study_info():
+    """Labels, paper values and roles of every case, as plain data for params."""
+    out = {}
+    for name, s in STUDIES.items():
+        out[name] = {
+            "title": s.title,
+            "variable": s.variable,
+            "fit": s.fit if CAL["enabled"] else None,
+            "cases": {
+                c.name: {
+                    "label": c.label,
+                    "paper_simulated": c.paper_simulated,
+                    "paper_measured": c.paper_measured,
+                    "role": s.role(c.name) if CAL["enabled"] and s.fit else "predicted",
+                }
+                for c in s.cases.values()
+            },
+        }
+    return out
+
+
+def final_outputs():
+    out = [
+        "results/summary.csv",
+        "results/summary/table2.csv",
+        "results/summary/table2.html",
+        "results/summary/agreement.csv",
+        "results/plots/table2.png",
+        "results/plots/dissipation.png",
+        "results/plots/agreement.png",
+        "results/plots/cost.png",
+    ]
+    out += [f"results/plots/decay_{s}.png" for s in STUDIES]
+    if CAL["enabled"] and calibration_files():
+        out += ["results/summary/calibration.csv", "results/plots/calibration.png"]
+    if VCASES:
+        out += ["results/verification.csv", "results/plots/verification.png"]
+    return out

@@ -1,0 +1,26 @@
+# Stage 3: metrics of every run of a study, computed from the traces alone (so every
+# engine is judged by the same code) at the configured decay threshold. Changing the
+# threshold recomputes these tables, not the runs.
+
+
+rule study_metrics:
+    input:
+        traces=lambda w: runs_of(w.study, "trace.csv"),
+        sidecars=lambda w: runs_of(w.study, "trace.json"),
+        scenes=lambda w: scenes_of(w.study),
+    output:
+        table="results/metrics/{study}.csv",
+        full="results/metrics/{study}.json",
+    params:
+        study=lambda w: w.study,
+        cases=lambda w: list(STUDIES[w.study].cases),
+        engines=ENGINES,
+        seeds=SEEDS,
+        threshold=config["metrics"]["threshold"],
+        parameter=CAL.get("parameter") if CAL["enabled"] else None,
+    log:
+        "logs/study_metrics/{study}.log",
+    conda:
+        "../envs/damper.yaml"
+    script:
+        "../scripts/study_metrics.py"

@@ -1,0 +1,55 @@
+# Single-contact verification beside the studies: one sphere dropped on the floor of a
+# held box, for each restitution in `verification.restitution`, on every engine. The
+# achieved restitution (energy lost in the bounce) must equal the scene's.
+
+
+rule run_verification:
+    input:
+        scene=locate(VER["scene"]) if VER["enabled"] else [],
+    output:
+        trace="results/verification/{vcase}/{engine}/trace.csv",
+        sidecar="results/verification/{vcase}/{engine}/trace.json",
+        metrics="results/verification/{vcase}/{engine}/metrics.json",
+    params:
+        overrides=verification_overrides,
+        options=engine_options,
+        rundir=lambda w, output: os.path.dirname(output.trace),
+    log:
+        "results/verification/{vcase}/{engine}/run.log",
+    benchmark:
+        "results/benchmarks/run_verification/{vcase}/{engine}.tsv"
+    threads: engine_threads
+    resources:
+        tasks=mpi_tasks,
+        mpi=mpi_launcher,
+    conda:
+        "../envs/damper.yaml"
+    script:
+        "../scripts/run_case.py"
+
+
+rule verification_table:
+    input:
+        traces=verification_runs("trace.csv"),
+        sidecars=verification_runs("trace.json"),
+    output:
+        table=report(
+            "results/verification.csv",
+            caption="../report/verification.rst",
+            category="5. Verification",
+        ),
+        plot=report(
+            "results/plots/verification.png",
+            caption="../report/verification.rst",
+            category="5. Verification",
+        ),
+    params:
+        cases=VCASES,
+        engines=ENGINES,
+        tolerance=VER.get("tolerance"),
+    log:
+        "logs/verification_table.log",
+    conda:
+        "../envs/damper.yaml"
+    script:
+        "../scripts/verification_table.py"

@@ -1,0 +1,97 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+description: damper_analysis pipeline configuration (config/config.yaml)
+type: object
+additionalProperties: false
+properties:
+  studies:
+    type: array
+    description: study files (case tables), relative to the working directory or the repository
+    items: {type: string}
+    minItems: 1
+  engines:
+    type: array
+    items: {type: string, enum: [reference, liggghts, yade]}
+    minItems: 1
+    uniqueItems: true
+  skip_unavailable_engines:
+    type: boolean
+    default: false
+  seeds:
+    type: array
+    description: packing seeds (particles.seed) run for every case
+    items: {type: integer, minimum: 0}
+    minItems: 1
+    uniqueItems: true
+  overrides:
+    type: object
+    description: scene overrides applied to every case (dotted keys allowed)
+    default: {}
+  engine_options:
+    type: object
+    description: keyword options of each engine adapter's run()
+    properties:
+      reference: {type: object}
+      liggghts:
+        type: object
+        properties:
+          mpi: {type: integer, minimum: 1}
+      yade:
+        type: object
+        properties:
+          threads: {type: integer, minimum: 1}
+    additionalProperties: false
+    default: {}
+  metrics:
+    type: object
+    additionalProperties: false
+    properties:
+      threshold:
+        description: decay threshold as a fraction of the initial amplitude; null for config/metrics.yaml
+        type: [number, "null"]
+        exclusiveMinimum: 0
+        exclusiveMaximum: 1
+    default: {threshold: null}
+  calibration:
+    type: object
+    additionalProperties: false
+    properties:
+      enabled: {type: boolean}
+      engine: {type: string, enum: [reference, liggghts, yade]}
+      parameter: {type: string, description: dotted scene key of the one fitted parameter}
+      bracket:
+        type: array
+        items: {type: number}
+        minItems: 2
+        maxItems: 2
+      seeds:
+        type: array
+        items: {type: integer, minimum: 0}
+        minItems: 1
+      tolerance: {type: number, exclusiveMinimum: 0}
+      max_evaluations: {type: integer, minimum: 2}
+    required: [enabled]
+    if: {properties: {enabled: {const: true}}}
+    then: {required: [enabled, engine, parameter, bracket, seeds, tolerance, max_evaluations]}
+  crosscheck:
+    type: object
+    additionalProperties: false
+    properties:
+      reference: {type: string, enum: [reference, liggghts, yade]}
+      z: {type: number, exclusiveMinimum: 0}
+      floor: {type: number, minimum: 0}
+    required: [reference, z, floor]
+  verification:
+    type: object
+    additionalProperties: false
+    properties:
+      enabled: {type: boolean}
+      scene: {type: string}
+      restitution:
+        type: array
+        items: {type: number, exclusiveMinimum: 0, maximum: 1}
+        minItems: 1
+      tolerance: {type: number, exclusiveMinimum: 0}
+    required: [enabled]
+    if: {properties: {enabled: {const: true}}}
+    then: {required: [enabled, scene, restitution, tolerance]}
+required: [studies, engines, seeds, calibration, crosscheck, verification]

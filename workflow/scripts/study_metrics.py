@@ -1,0 +1,18 @@
+"""Metrics of every run of one study, from the traces, at the configured threshold."""
+import json
+import sys
+
+sys.stdout = sys.stderr = open(snakemake.log[0], "w", buffering=1)  # noqa: F821
+
+from damper_analysis.aggregate import study_runs  # noqa: E402
+
+sm = snakemake  # noqa: F821
+p = sm.params
+runs, full = study_runs(p.study, p.cases, p.engines, p.seeds,
+                        run_dir="results/runs/{study}/{case}/{engine}/seed{seed}",
+                        scene_file="results/scenes/{study}/{case}/seed{seed}.yaml",
+                        threshold=p.threshold, parameter=p.get("parameter"))
+runs.to_csv(sm.output.table, index=False)
+with open(sm.output.full, "w") as f:
+    json.dump(full, f, indent=1, allow_nan=True)
+print(runs.to_string())

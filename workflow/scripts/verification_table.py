@@ -1,0 +1,29 @@
+"""Achieved restitution of the single drop on every engine, against the scene's."""
+import sys
+
+sys.stdout = sys.stderr = open(snakemake.log[0], "w", buffering=1)  # noqa: F821
+
+from pathlib import Path  # noqa: E402
+
+import pandas as pd  # noqa: E402
+
+from damper_analysis.crosscheck import bounces, drop_restitution  # noqa: E402
+from damper_analysis.plots import verification_plot  # noqa: E402
+from damper_analysis.scene import load_scene  # noqa: E402
+from damper_analysis.trace import read_trace  # noqa: E402
+
+sm = snakemake  # noqa: F821
+rows = []
+for vcase, target in sm.params.cases.items():
+    for engine in sm.params.engines:
+        run = Path(f"results/verification/{vcase}/{engine}")
+        trace = read_trace(run)
+        scene = load_scene(run / "scene.yaml")
+        e = drop_restitution(trace, scene)
+        rows.append({"case": vcase, "engine": engine, "target": target, "achieved": e, "error": e - target,
+                     "within_tolerance": abs(e - target) <= sm.params.tolerance, "bounces": bounces(trace),
+                     "wall_seconds": trace.meta["wall_seconds"]})
+table = pd.DataFrame(rows)
+table.to_csv(sm.output.table, index=False)
+verification_plot(table, sm.params.engines, sm.output.plot)
+print(table.to_string())
