@@ -16,14 +16,15 @@ this adapter does about it (every item is written to the sidecar's `mappings`):
   betan = sqrt(5/6) |beta|. But YADE clips the total normal force at zero (no pull at the
   end of a contact), so the achieved restitution is higher than the law's coefficient.
   We give betan from `law_coefficient_for_restitution(e, clip=True)`, so the achieved
-  restitution equals the scene's. (YADE's own `en` input would use the fit of Thornton
-  et al. 2013 instead; we give betan directly so the mapping is the project's one.)
+  restitution equals the scene's (0.5 -> betan 0.2330; YADE's own `en` input, the fit of
+  Thornton et al. 2013 eq. B6, gives 0.2330 too: the two agree to 0.1 %; we give betan
+  so that the mapping is the project's one).
 - Tangential damping. YADE's c_s = 2 betas sqrt(m* k_s), k_s = 8 G* sqrt(R* delta), is
   LIGGGHTS' gamma_t; YADE would reuse betan for it. We give betas from the unclipped
   coefficient (the value LIGGGHTS and the reference solver use), since the tangential
   direction has no clipping.
 - Wall contacts. `Ig2_Box_Sphere_ScGeom` reports both radii as the sphere's r, so Ip2
-  uses R* = r/2 instead of r for a plane. YADE computes E* and G* from the two materials
+  uses R* = r/2 instead of r for a plane (facets would give 2r/3). YADE computes E* and G* from the two materials
   only, so each wall is given an effective material whose compliance makes
   kno = 4/3 E* sqrt(R*) and kso = 8 G* sqrt(R*) those of a sphere on a plane with the real
   wall (see `plane_contact_wall_material`). Its Young's modulus is a contact parameter,
@@ -32,6 +33,10 @@ this adapter does about it (every item is written to the sidecar's `mappings`):
 - Wall mass. The walls are clump members marked non-dynamic, so the contact law uses the
   particle's mass as m* (a wall of infinite mass, as a LIGGGHTS mesh).
 - NewtonIntegrator's default numerical damping (0.2) is set to 0.
+- Energy tallies (not corrected, stated here): Law2's normDampDissip, shearDampDissip and
+  frictionDissipation are force x velocity half a step before the kick, an O(dt)
+  over-count of about 0.7 % of the dissipated energy at ~45 steps per contact. Stored
+  energies are sampled by the output PyRunner, velocities half a step behind positions.
 """
 
 from __future__ import annotations
@@ -59,6 +64,7 @@ from ..trace import Trace, write_trace
 from .base import Engine, EngineError, Progress, clear_result, sidecar
 from .process import run_logged
 
+TARGET_VERSION = "2023.02a"  # the YADE the template is written and verified for
 SCRIPT = "script.py"
 RAW = "yade_trace.txt"       # the rows the script writes (whitespace table with a header)
 FINAL = "yade_final.txt"     # particle positions at the end of the run
@@ -197,7 +203,7 @@ def context(scene: Scene) -> tuple[dict, dict]:
         return tuple(float(x) for x in v)
 
     ctx = dict(
-        scene_name=scene.name, scene_hash=scene.digest(), yade_version="2023.02a", plan=p, raw=RAW, final=FINAL,
+        scene_name=scene.name, scene_hash=scene.digest(), yade_version=TARGET_VERSION, plan=p, raw=RAW, final=FINAL,
         box=dict(motion=scene.box_motion, size=floats(c.inner_size), x0=ex.x0 if ex.kind != "harmonic" else 0.0,
                  v0=ex.v0, thickness=float(2 * pk.radius.max()), mass=c.mass, stiffness=c.stiffness,
                  damper=c.damper if fx.damper else None, amplitude=ex.amplitude, frequency=ex.frequency),
@@ -309,8 +315,11 @@ class YadeEngine(Engine):
         if len(table) != p.rows:
             raise EngineError(f"yade wrote {len(table)} rows, expected {p.rows}", log)
         steps, run_seconds = run_timing(log)
-        meta = sidecar(scene, engine=self.name, version=self.version(), dt=p.dt, steps=p.run_steps,
-                       wall_seconds=seconds, warnings=[], mappings=mappings,
+        version = self.version()
+        warnings = [] if version == TARGET_VERSION else [
+            f"YADE {version} is not {TARGET_VERSION}, for which the script and its mappings were verified"]
+        meta = sidecar(scene, engine=self.name, version=version, dt=p.dt, steps=p.run_steps,
+                       wall_seconds=seconds, warnings=warnings, mappings=mappings,
                        settle_steps=p.settle_steps, threads=int(threads), command=" ".join(cmd),
                        run_seconds=run_seconds, us_per_step=1e6 * run_seconds / steps)
         trace = Trace(table, meta)
