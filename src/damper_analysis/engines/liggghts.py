@@ -102,15 +102,22 @@ def _pair_matrix(scene: Scene, pp: float, pw: float) -> list[list[float]]:
     return [[pp if (i in particle and j in particle) else pw for j in range(1, n + 1)] for i in range(1, n + 1)]
 
 
+@lru_cache(maxsize=None)
+def law_coefficient(e: float) -> float:
+    """law_coefficient_for_restitution, cached here: each call costs ~1 s (it integrates
+    the restitution range every time)."""
+    return law_coefficient_for_restitution(e)
+
+
 def restitution_mapping(scene: Scene) -> dict:
     """coefficientRestitution for LIGGGHTS such that a binary collision achieves the scene's
     restitution (reference_solver.restitution; LIGGGHTS' hertz law with limitForce off)."""
     r = scene.contact.restitution
     return {
         "particle_particle": {"achieved": r.particle_particle,
-                              "coefficientRestitution": law_coefficient_for_restitution(r.particle_particle)},
+                              "coefficientRestitution": law_coefficient(r.particle_particle)},
         "particle_wall": {"achieved": r.particle_wall,
-                          "coefficientRestitution": law_coefficient_for_restitution(r.particle_wall)},
+                          "coefficientRestitution": law_coefficient(r.particle_wall)},
     }
 
 

@@ -1,0 +1,252 @@
+"""The LIGGGHTS adapter: rendered decks (no engine needed) and real runs of `liggghts`
+(marked `engine`). Every engine test asserts a physical fact with its tolerance justified."""
+
+from __future__ import annotations
+
+import math
+import re
+import shutil
+
+import numpy as np
+import pytest
+
+from damper_analysis.engines import EngineError, get_engine
+from damper_analysis.engines.liggghts import LiggghtsEngine, deck_context
+from damper_analysis.render import RenderError, render_template
+from damper_analysis.runner import case_metrics
+from damper_analysis.scene import load_scene
+from damper_analysis.stl import box_faces
+from damper_analysis.trace import SIDECAR, TABLE, read_trace
+
+from conftest import SCENES
+
+needs_liggghts = pytest.mark.skipif(shutil.which("liggghts") is None, reason="liggghts is not installed")
+
+BASELINE_SHORT = {"numerics": {"duration": 0.1, "settling_time": 0.05}}
+
+
+def scene(name: str, overrides: dict | None = None):
+    return load_scene(SCENES / f"{name}.yaml", overrides)
+
+
+def deck(name: str, overrides: dict | None = None) -> str:
+    return render_template("liggghts", "deck.liggghts.j2", deck_context(scene(name, overrides)))
+
+
+# --- the container mesh ----------------------------------------------------------------------
+
+def test_box_mesh_is_closed_with_inward_normals():
+    size = (0.04, 0.024, 0.024)
+    tris = box_faces(size)
+    assert len(tris) == 12
+    verts = np.array([v for _, *vs in tris for v in vs])
+    assert np.allclose(verts.min(axis=0), [-0.02, -0.012, 0.0])
+    assert np.allclose(verts.max(axis=0), [0.02, 0.012, 0.024])
+    centre = np.array([0.0, 0.0, 0.012])
+    for n, a, b, c in tris:
+        a, b, c = map(np.array, (a, b, c))
+        winding = np.cross(b - a, c - a)
+        assert np.allclose(winding / np.linalg.norm(winding), n)        # stated normal = winding
+        assert np.dot(n, centre - (a + b + c) / 3) > 0                    # and it points inwards
+    # closed: every edge is shared by exactly two triangles
+    edges: dict = {}
+    for _, *vs in tris:
+        for i in range(3):
+            e = tuple(sorted((vs[i], vs[(i + 1) % 3])))
+            edges[e] = edges.get(e, 0) + 1
+    assert set(edges.values()) == {2}
+
+
+# --- rendered decks: an effect that is off leaves no command -------------------------------
+
+def test_baseline_deck_has_every_effect_it_asks_for():
+    text = deck("baseline")
+    assert "model hertz tangential history" in text
+    assert "fix gravity particles gravity" in text
+    assert "move/mesh mesh container linear/variable" in text
+    assert "addforce v_box_force" in text
+    assert "-0.059999999999999998*vx[71]" in text           # the damper term -C V on the box
+    assert "reset_timestep 0" in text                       # settling, then time restarts at release
+    assert "hard_particles yes" in text and "atom_modify map array" in text
+    assert "check/timestep/gran" in text
+    assert "rolling_friction" not in text                   # baseline has no rolling resistance
+
+
+def test_frictionless_deck_has_no_tangential_history():
+    text = deck("conservative")
+    assert "tangential history" not in text
+    assert "tangential no_history" in text
+    # no_history needs the property; mu = 0 makes its force zero (stated in the deck)
+    assert "coefficientFriction peratomtypepair 3 0 0 0 0 0 0 0 0 0" in text
+    assert "shear history" not in text and "pair/gran/local id delta" in text
+
+
+def test_deck_without_gravity_has_no_gravity_fix():
+    text = deck("one_particle_box")
+    assert "fix gravity" not in text
+    assert "e_part_pot" not in text
+
+
+def test_deck_without_damper_has_no_damper_term():
+    text = deck("conservative")
+    assert not re.findall(r"damper(?!_analysis|_progress)", text.lower())
+    assert "variable box_force equal -400*x[31]-c_wall_force" in text
+
+
+def test_deck_without_settling_has_no_settling_run():
+    text = deck("conservative")
+    assert "reset_timestep" not in text
+    runs = [ln for ln in text.splitlines() if ln.startswith("run ")]
+    assert runs == ["run 0", "run 86310"]                   # the release state, then the run
+
+
+def test_rolling_resistance_only_when_on():
+    on = deck("baseline", {"contact": {"rolling_friction": {"particle_particle": 0.01, "particle_wall": 0.02}},
+                           "effects": {"rolling_resistance": True}})
+    assert on.count("rolling_friction cdt") == 2            # pair style and wall
+    assert "coefficientRollingFriction peratomtypepair" in on
+
+
+def test_harmonic_and_fixed_decks_have_no_ghost_box():
+    harmonic = deck("baseline", {"container": {"mass": None, "stiffness": None, "damper": None,
+                                               "excitation": {"kind": "harmonic", "amplitude": 0.002,
+                                                              "frequency": 20.0, "initial_displacement": None}},
+                                 "effects": {"damper": False}})
+    assert "wiggle amplitude 0.002 0 0 period 0.050000000000000003" in harmonic
+    assert "addforce" not in harmonic and "exclude type" not in harmonic
+    fixed = deck("single_drop")
+    assert "move/mesh" not in fixed and "addforce" not in fixed
+
+
+def test_missing_template_variable_is_a_render_error():
+    ctx = deck_context(scene("baseline"))
+    del ctx["dt"]
+    with pytest.raises(RenderError, match="dt"):
+        render_template("liggghts", "deck.liggghts.j2", ctx)
+    ctx = deck_context(scene("baseline"))
+    del ctx["box"]["damper"]                                # the damper is on but its C is missing
+    with pytest.raises(RenderError):
+        render_template("liggghts", "deck.liggghts.j2", ctx)
+
+
+def test_render_writes_deck_mesh_and_data(tmp_path):
+    path = LiggghtsEngine().render(scene("baseline"), tmp_path)
+    assert path.name == "in.liggghts"
+    data = (tmp_path / "particles.data").read_text()
+    assert "71 atoms" in data and "3 atom types" in data    # 70 spheres + the ghost box
+    assert (tmp_path / "container.stl").read_text().count("facet normal") == 12
+
+
+# --- real runs ---------------------------------------------------------------------------------
+
+@pytest.mark.engine
+@needs_liggghts
+def test_single_drop_rebounds_with_the_scene_restitution(tmp_path):
+    """Free flight under constant gravity conserves kinetic + potential energy exactly in
+    velocity Verlet, so e = sqrt((E_after - m g r) / (E_before - m g r)) from the trace's
+    energies is the rebound speed ratio at the contact height z = r. Tolerance 1 %: the brief's;
+    the contact is resolved with ~45 steps, whose discretisation error is ~0.1 %."""
+    sc = scene("single_drop")
+    tr = LiggghtsEngine().run(sc, tmp_path)
+    t = tr.table
+    e_mech = (t.e_part_kin + t.e_part_pot + t.e_part_rot + t.e_contact).to_numpy()
+    g = sc.particles.groups[0]
+    r = g.diameter / 2
+    m = g.material.density * math.pi / 6 * g.diameter**3
+    fall = math.sqrt(2 * (0.052 - r) / 9.81)                # the first impact
+    assert t.t.iloc[-1] > fall + 0.01                      # the run covers the rebound flight
+    before, after = e_mech[0], e_mech[-1]                   # rebound flight lasts ~0.14 s > the run
+    achieved = math.sqrt((after - m * 9.81 * r) / (before - m * 9.81 * r))
+    assert achieved == pytest.approx(sc.contact.restitution.particle_wall, rel=0.01)
+    mapping = tr.meta["mappings"]["restitution"]["particle_wall"]
+    assert mapping["achieved"] == 0.7 and 0.6 < mapping["coefficientRestitution"] <= 0.7
+
+
+@pytest.mark.engine
+@needs_liggghts
+def test_one_particle_box_agrees_with_reference_solver(tmp_path):
+    """The same impact damper on LIGGGHTS and the reference DEM at the same dt: the box
+    displacement agrees within 1 % of the initial amplitude over the first 5 periods (both
+    integrate the same Hertz law with velocity Verlet; only the wall geometry differs, mesh
+    against analytic planes)."""
+    sc = scene("one_particle_box")
+    lig = LiggghtsEngine().run(sc, tmp_path / "liggghts")
+    ref = get_engine("reference").run(sc, tmp_path / "reference", dt=lig.meta["dt"])
+    assert ref.meta["dt"] == lig.meta["dt"]
+    c = sc.container
+    period = 2 * math.pi * math.sqrt(c.mass / c.stiffness)
+    t = lig.table.t.to_numpy()
+    first = t <= 5 * period
+    assert t[first][-1] > 4.9 * period
+    x_ref = np.interp(t[first], ref.table.t.to_numpy(), ref.table.box_x.to_numpy())
+    error = np.max(np.abs(lig.table.box_x.to_numpy()[first] - x_ref))
+    assert error < 0.01 * c.excitation.initial_displacement
+    # the particle did hit the walls: the box lost energy to the impacts
+    assert lig.table.e_diss_total.iloc[-1] > 0.1 * lig.mechanical_energy()[0]
+
+
+@pytest.mark.engine
+@needs_liggghts
+def test_baseline_energy_balance_and_decay_metrics(tmp_path):
+    """The baseline (70 spheres, friction, damper, settling), one period after release."""
+    sc = scene("baseline", BASELINE_SHORT)
+    tr = LiggghtsEngine().run(sc, tmp_path)
+    m = case_metrics(sc, tr)                                # the same code as for every engine
+    e0 = tr.mechanical_energy()[0]
+    # measured box balance (coupling): exact up to velocity-Verlet error, far below 1 %
+    assert m["balance_residual_max"] < 0.01
+    assert tr.meta["checks"]["box_balance_residual_max"] < 1e-5 * e0
+    # the mesh moved with the box (same half-step velocity), to round-off
+    assert tr.meta["checks"]["mesh_follows_box_max_error"] < 1e-12
+    # no particle lost or outside the container (the run would have failed otherwise)
+    assert tr.meta["escaped"] == 0
+    # dissipation closed from the balance must not decrease by more than 1 % of E0 between
+    # rows (contact energy is sampled only at rows); the fill adds damping to the damper's
+    contact = tr.table.e_diss_total.to_numpy() - tr.table.e_diss_damper.to_numpy()
+    assert np.min(np.diff(contact)) > -0.01 * e0
+    assert contact[-1] > 0
+    assert m["initial_amplitude"] == pytest.approx(0.005, rel=1e-9)
+    zeta_damper = sc.container.damper / (2 * math.sqrt(sc.container.stiffness * sc.container.mass))
+    assert len(m["damping_ratio"]) >= 1
+    assert m["damping_ratio"][0] > zeta_damper             # particles damp, on top of C
+    assert math.isnan(m["decay_time"]) or m["decay_time"] > 0
+    side = tr.meta["columns_doc"]
+    assert "e_diss_total" in side["closed_by_balance"] and "e_contact" in " ".join(side["measured"])
+
+
+@pytest.mark.engine
+@needs_liggghts
+def test_conservative_scene_dissipates_nothing(tmp_path):
+    """e = 1, no friction, no damper: the law has no damping, so the dissipation closed from
+    the balance (which includes every integration error) stays below 0.1 % of E0."""
+    tr = LiggghtsEngine().run(scene("conservative"), tmp_path)
+    e0 = tr.mechanical_energy()[0]
+    assert np.max(np.abs(tr.table.e_diss_total.to_numpy())) < 1e-3 * e0
+    assert "e_diss_damper" not in tr.table
+
+
+@pytest.mark.engine
+@needs_liggghts
+def test_mpi_run_matches_serial(tmp_path):
+    """Under MPI the box force is a global sum of this step's wall forces: 2 processes give
+    the serial trajectory (to round-off; one sphere, so no chaotic amplification)."""
+    sc = scene("one_particle_box", {"numerics": {"duration": 0.01}})
+    serial = LiggghtsEngine().run(sc, tmp_path / "serial")
+    mpi = LiggghtsEngine().run(sc, tmp_path / "mpi", mpi=2)
+    assert mpi.meta["mpi"] == 2
+    assert np.max(np.abs(mpi.table.box_x - serial.table.box_x)) < 1e-9 * 0.005
+
+
+@pytest.mark.engine
+@needs_liggghts
+def test_failed_run_quotes_the_error_and_leaves_no_trace(tmp_path):
+    (tmp_path / TABLE).write_text("stale")
+    (tmp_path / SIDECAR).write_text("{}")
+    bad = scene("single_drop", {"numerics": {"timestep_fraction": None, "timestep": 2e-4,
+                                             "allow_unstable_timestep": True}})
+    with pytest.raises(EngineError) as err:
+        LiggghtsEngine().run(bad, tmp_path)
+    assert "ERROR" in str(err.value) and str(tmp_path / "liggghts.log") in str(err.value)
+    assert not (tmp_path / TABLE).exists() and not (tmp_path / SIDECAR).exists()
+    with pytest.raises(FileNotFoundError):
+        read_trace(tmp_path)
