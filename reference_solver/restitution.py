@@ -71,7 +71,8 @@ def _rebound(c, clip, h):
     u = 1.0
     s = 0.0
     xmax = 0.0
-    n_max = int(200.0 / h)        # a real contact lasts ~3.2; beyond 200 it is critically damped
+    n_max = int(60.0 / h)         # a contact lasts 3.2-5 units; one still open at 60 only creeps
+    # (near-critical damping, restitution < 1e-4: reported as 0)
     for _ in range(n_max):
         k1x = u
         k1u = _accel(x, u, c, clip)
@@ -122,6 +123,7 @@ def achieved_restitution(coefficient: float, clip: bool = False) -> float:
     return _achieved(coefficient, bool(clip))
 
 
+@lru_cache(maxsize=None)
 def restitution_range(clip: bool = False) -> tuple[float, float]:
     """(lowest, highest) restitution reachable with a coefficient in (0, 1].
 
@@ -147,7 +149,8 @@ def _invert(e_target: float, clip: bool) -> float:
     for _ in range(100):
         beta = (a * fb - b * fa) / (fb - fa)
         fm = f(beta)
-        if abs(fm) < 1e-12 or b - a < 1e-14:
+        # the integrated restitution is accurate to ~1e-7: asking more only burns steps
+        if abs(fm) < 1e-10 or b - a < 1e-13:
             break
         if fm < 0.0:
             a, fa = beta, fm

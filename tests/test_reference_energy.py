@@ -1,0 +1,248 @@
+"""Energy bookkeeping, determinism, effect composition and input validation of the
+reference solver."""
+import math
+
+import numpy as np
+import pytest
+
+from reference_solver import InstabilityError, Problem, simulate
+from reference_solver import kernels as K
+from reference_solver.scenes import STEEL, baseline_free_decay, lattice_positions
+
+STORED = ("e_box_kin", "e_spring", "e_part_kin", "e_part_rot", "e_part_pot", "e_contact")
+MECHANISMS = ("e_diss_damper", "e_diss_normal", "e_diss_tangential", "e_diss_friction",
+              "e_diss_history", "e_diss_rolling")
+
+
+def e_mech(c):
+    return sum(c[k] for k in STORED if k in c)
+
+
+def balance_residual(c):
+    """E_mech(t) + dissipated(t) - input(t) - E_mech(0): zero up to the integrator error."""
+    em = e_mech(c)
+    return em + c["e_diss_total"] - c.get("e_input", 0.0) - em[0]
+
+
+def steel_problem(n, box, **kw):
+    r = 2e-3
+    base = dict(
+        radius=np.full(n, r), density=np.full(n, STEEL["density"]),
+        youngs=np.full(n, STEEL["youngs"]), poisson=np.full(n, STEEL["poisson"]),
+        pos=lattice_positions(n, r, box), vel=np.zeros((n, 3)), omega=np.zeros((n, 3)),
+        wall_youngs=STEEL["youngs"], wall_poisson=STEEL["poisson"],
+        restitution_pp=0.5, restitution_pw=0.5, box_size=box,
+        dt=2e-7, duration=1e-3, output_interval=1e-4)
+    base.update(kw)
+    return Problem(**base)
+
+
+# ----------------------------------------------------------------------- conservative
+def test_conservative_free_box_keeps_its_energy():
+    """40 spheres (e = 1, no friction, no damper, no gravity) with random velocities in the
+    free box on its spring: velocity Verlet keeps E bounded at O(dt^2).  Measured drift
+    ~1e-6 of E(0) over 1e5 steps; required < 1e-4."""
+    rng = np.random.default_rng(1)
+    n, box = 40, (0.04, 0.02, 0.02)
+    M = 0.1
+    p = steel_problem(
+        n, box, pos=lattice_positions(n, 2e-3, box, seed=3, x_center=5e-3),
+        vel=rng.normal(0.0, 0.3, (n, 3)), omega=rng.normal(0.0, 50.0, (n, 3)),
+        restitution_pp=1.0, restitution_pw=1.0, box_motion="free", box_mass=M,
+        box_stiffness=M * (2 * math.pi * 10) ** 2, box_x0=5e-3,
+        dt=2e-7, duration=0.02, output_interval=1e-3)
+    res = simulate(p)
+    c = res.columns
+    assert res.info["steps"] == 100_000
+    em = e_mech(c)
+    assert np.max(np.abs(em - em[0])) < 1e-4 * em[0]
+    assert np.all(c["e_diss_total"] == 0.0)          # e = 1: the dashpots are exactly zero
+    # the particles did collide with each other and exchange energy with the box
+    assert np.max(c["max_overlap_ratio"]) > 1e-4
+    assert np.ptp(c["e_part_kin"]) > 1e-3 * em[0]
+    for absent in ("e_diss_damper", "e_diss_tangential", "e_diss_friction", "e_diss_rolling",
+                   "e_part_pot", "e_input"):
+        assert absent not in c
+
+
+# ----------------------------------------------------------------------- the damped baseline
+@pytest.fixture(scope="module")
+def damped_runs():
+    """The paper's baseline: 70 steel 4 mm spheres in a 40x20x20 mm box, M = 0.1 kg,
+    f = 10 Hz, X0 = 5 mm, e = 0.5, mu = 0.3, gravity, C = 0.5 N s/m, 6 ms settling
+    followed by 30 ms of free decay; run twice."""
+    p = baseline_free_decay(70, dt=2e-7, settle_time=0.006, duration=0.03, output_interval=1e-3,
+                            record_particles=True)
+    return p, simulate(p), simulate(p)
+
+
+def test_damped_run_balance_closes(damped_runs):
+    """Measured residual ~1e-5 of E(0) at dt = 2e-7 (it scales as dt^2: 2.3e-6 at 1e-7,
+    3.7e-5 at 4e-7); required < 1e-3 at every output."""
+    p, res, _ = damped_runs
+    c = res.columns
+    em = e_mech(c)
+    assert np.max(np.abs(balance_residual(c))) < 1e-3 * em[0]
+    assert res.info["escaped"] == 0
+    assert res.info["settle_steps"] == 30_000 and res.info["steps"] == 150_000
+
+
+def test_damped_run_stays_in_box_and_decays(damped_runs):
+    p, res, _ = damped_runs
+    c = res.columns
+    assert c["t"][0] == 0.0 and c["t"][-1] == pytest.approx(0.03)
+    assert len(c["t"]) == 31
+    e_box = c["e_box_kin"] + c["e_spring"]
+    assert e_box[0] == pytest.approx(0.5 * p.box_stiffness * p.box_x0 ** 2, rel=1e-12)
+    assert e_box[-1] < 0.85 * e_box[0]
+    # all dissipation tallies only grow (the history residual may be negative: it is the
+    # LIGGGHTS history model's stiffness-change artefact, a few % of the friction loss)
+    for k in ("e_diss_damper", "e_diss_normal", "e_diss_tangential", "e_diss_friction"):
+        assert np.all(np.diff(c[k]) >= -1e-15), k
+        assert c[k][-1] > 0.0, k
+    assert abs(c["e_diss_history"][-1]) < 0.2 * c["e_diss_friction"][-1]
+    assert np.max(c["max_overlap_ratio"]) < 0.01           # steel at ~0.1 m/s: tiny overlaps
+    # every particle inside the moving box at every output (x in X -+ Lx/2, y -+ Ly/2, z 0..Lz)
+    Lx, Ly, Lz = p.box_size
+    pos = res.particles["pos"]
+    rel_x = pos[:, :, 0] - c["box_x"][:, None]
+    assert np.all(np.abs(rel_x) < Lx / 2 - 0.99 * 2e-3)
+    assert np.all(np.abs(pos[:, :, 1]) < Ly / 2 - 0.99 * 2e-3)
+    assert np.all((pos[:, :, 2] > 0.99 * 2e-3) & (pos[:, :, 2] < Lz - 0.99 * 2e-3))
+    # gravity: after settling the spheres rest on the floor (two layers at most)
+    assert np.all(pos[-1, :, 2] < 2.2 * 2 * 2e-3)
+
+
+def test_dissipation_columns_sum_to_total(damped_runs):
+    _, res, _ = damped_runs
+    c = res.columns
+    by_mechanism = sum(c[k] for k in MECHANISMS if k in c)
+    by_pair = c["e_diss_pp"] + c["e_diss_pw"] + c["e_diss_damper"]
+    scale = c["e_diss_total"][-1]
+    assert np.max(np.abs(by_mechanism - c["e_diss_total"])) < 1e-12 * scale
+    assert np.max(np.abs(by_pair - c["e_diss_total"])) < 1e-12 * scale
+    assert c["e_diss_pp"][-1] > 0 and c["e_diss_pw"][-1] > 0
+
+
+def test_rerun_is_bit_identical(damped_runs):
+    _, a, b = damped_runs
+    assert a.columns.keys() == b.columns.keys()
+    for k in a.columns:
+        np.testing.assert_array_equal(a.columns[k], b.columns[k], err_msg=k)
+
+
+# ----------------------------------------------------------------------- harmonic + rolling
+def test_harmonic_drive_with_rolling_balances_work_input():
+    """Box driven at X = A sin(2 pi f t) with every particle effect on: the work the walls
+    do on the particles equals the change of their energy plus what was dissipated.
+    Measured residual ~1e-4 of the input at dt = 2e-7 (2.7e-5 at 1e-7); required < 1e-3."""
+    n, box = 70, (0.04, 0.02, 0.02)
+    p = steel_problem(
+        n, box, restitution_pw=0.6, friction_pp=0.3, friction_pw=0.4, rolling_pp=0.02,
+        rolling_pw=0.05, gravity=9.81, box_motion="harmonic", harmonic_amplitude=2e-3,
+        harmonic_frequency=20.0, settle_time=0.01, dt=2e-7, duration=0.03, output_interval=2e-3)
+    res = simulate(p)
+    c = res.columns
+    assert c["box_x"][0] == 0.0
+    assert c["box_v"][0] == pytest.approx(2 * math.pi * 20.0 * 2e-3)
+    assert c["e_input"][-1] > 1e-4             # the drive did real work (1.4e-3 J measured)
+    assert np.max(np.abs(balance_residual(c))) < 1e-3 * c["e_input"][-1]
+    assert c["e_diss_rolling"][-1] > 0.0
+    assert "e_box_kin" not in c and "e_spring" not in c and "e_diss_damper" not in c
+
+
+# ----------------------------------------------------------------------- effects off
+def test_absent_effects_have_no_columns_and_no_compiled_code():
+    """An effect that is off runs no kernel: its columns are absent, no history storage is
+    allocated, and the compiled contact kernel has no tangential/rolling code at all (the
+    flags are compile-time constants, the branches are pruned before LLVM)."""
+    n, box = 4, (0.02, 0.02, 0.02)
+    off = simulate(steel_problem(n, box, duration=1e-5, output_interval=1e-5))
+    assert off.info["history_capacity"] == 0
+    assert off.info["flags"] == {"gravity": False, "friction": False, "rolling": False,
+                                 "damper": False, "box_motion": "fixed", "settling": False}
+    assert set(off.columns) == {"t", "box_x", "box_v", "e_part_kin", "e_part_rot", "e_contact",
+                                "e_diss_normal", "e_diss_pp", "e_diss_pw", "e_diss_total",
+                                "max_overlap_ratio"}
+    # LLVM IR of the particle-particle contact kernel with the effects off and on
+    # (compiled here without the disk cache, whose code cannot be inspected)
+    ir = {}
+    for fr in (False, True):
+        kern = K.make_stepper(False, fr, fr, False, "fixed", cache=False)
+        z3 = np.zeros((2, 3))
+        z1 = np.ones(2)
+        hp = np.zeros((2, 4), dtype=np.int64)
+        hs = np.zeros((2, 4, 3))
+        hc = np.zeros(2, dtype=np.int64)
+        kern.pp_contact(0, 1, 1e-7, np.array([[0.0, 0, 0], [1e-3, 0, 0]]), z3, z3, z3.copy(),
+                        z3.copy(), z1, z1 * 2e-3, z1 * 1e-11, z1 * 1e-11, np.zeros(K.NPRM), hp,
+                        hs, hc, hp.copy(), hs.copy(), hc.copy(), np.zeros((K.NCAT, 2, 3)),
+                        np.zeros((K.NCAT, 2, 3)), np.zeros(K.NACC), np.zeros(K.NST))
+        ir[fr] = "".join(kern.pp_contact.inspect_llvm().values())
+    for name in ("tangential_history", "mindlin_tangential_coefficients", "rolling_cdt"):
+        assert name in ir[True]
+        assert name not in ir[False]
+    assert len(ir[False]) < len(ir[True])
+
+
+def test_friction_kernel_after_frictionless_kernel_in_one_process():
+    """Regression: kernels of two flag sets loaded in one process must not share code."""
+    n, box = 1, (0.02, 0.02, 0.02)
+    kw = dict(pos=np.array([[0.0, 0.0, 2e-3 + 1e-7]]), vel=np.array([[1.0, 0.0, -0.3]]),
+              duration=3e-5, output_interval=3e-5, record_particles=True, dt=5e-8)
+    v0 = simulate(steel_problem(n, box, **kw)).particles["vel"][-1, 0, 0]
+    v1 = simulate(steel_problem(n, box, friction_pp=0.3, friction_pw=0.3, **kw)).particles["vel"][-1, 0, 0]
+    assert v0 == 1.0
+    assert v1 < 0.9
+
+
+# ----------------------------------------------------------------------- instability
+def test_too_large_step_raises_instability():
+    """dt of the order of the contact time (~16 us here): the guard must stop the run with
+    a message that says when and what, rather than return garbage."""
+    n, box = 40, (0.04, 0.02, 0.02)
+    rng = np.random.default_rng(0)
+    p = steel_problem(n, box, vel=rng.normal(0, 1.0, (n, 3)), restitution_pp=1.0,
+                      restitution_pw=1.0, dt=1e-5, duration=0.05, output_interval=1e-3)
+    with pytest.raises(InstabilityError, match=r"t=.*(NaN|escape|energy growth)|(NaN|escape|energy growth).*t="):
+        simulate(p)
+
+
+def test_progress_callback():
+    seen = []
+    simulate(steel_problem(4, (0.02, 0.02, 0.02), duration=2e-5, output_interval=1e-5),
+             progress=seen.append)
+    assert 50 <= len(seen) <= 101
+    assert seen == sorted(seen) and seen[-1] == 1.0
+
+
+# ----------------------------------------------------------------------- validation
+BAD_INPUTS = [
+    ("radius", dict(radius=np.full(4, -1e-3))),
+    ("pos", dict(pos=np.zeros((3, 3)))),
+    ("poisson", dict(poisson=np.full(4, 0.5))),
+    ("restitution_pp", dict(restitution_pp=0.0)),
+    ("restitution_pw", dict(restitution_pw=1.2)),
+    ("friction_pw", dict(friction_pp=0.3)),
+    ("rolling_pp", dict(rolling_pw=0.1)),
+    ("gravity", dict(gravity=-9.81)),
+    ("box_motion", dict(box_motion="spring")),
+    ("box_mass", dict(box_motion="free", box_stiffness=100.0)),
+    ("box_damper", dict(box_damper=0.5)),
+    ("box_x0", dict(box_motion="harmonic", harmonic_amplitude=1e-3, harmonic_frequency=10.0,
+                    box_x0=1e-3)),
+    ("harmonic_frequency", dict(box_motion="harmonic", harmonic_amplitude=1e-3)),
+    ("box_v0", dict(box_v0=0.1)),
+    ("dt", dict(dt=0.0)),
+    ("output_interval", dict(output_interval=1.0)),
+    ("settle_time", dict(settle_time=-1.0)),
+    ("pos", dict(pos=np.full((4, 3), 0.5))),
+    ("box_size", dict(box_size=(0.003, 0.02, 0.02))),
+    ("vel", dict(vel=np.full((4, 3), np.nan))),
+]
+
+
+@pytest.mark.parametrize("field,kw", BAD_INPUTS, ids=[b[0] for b in BAD_INPUTS])
+def test_bad_problem_names_the_field(field, kw):
+    with pytest.raises(ValueError, match=field):
+        steel_problem(4, (0.02, 0.02, 0.02), **kw)
