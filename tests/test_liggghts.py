@@ -65,7 +65,7 @@ def test_baseline_deck_has_every_effect_it_asks_for():
     assert "fix gravity particles gravity" in text
     assert "move/mesh mesh container linear/variable" in text
     assert "addforce v_box_force" in text
-    assert "-0.059999999999999998*vx[71]" in text           # the damper term -C V on the box
+    assert "-0.06*vx[71]" in text           # the damper term -C V on the box
     assert "reset_timestep 0" in text                       # settling, then time restarts at release
     assert "hard_particles yes" in text and "atom_modify map array" in text
     assert "check/timestep/gran" in text
@@ -77,7 +77,7 @@ def test_frictionless_deck_has_no_tangential_history():
     assert "tangential history" not in text
     assert "tangential no_history" in text
     # no_history needs the property; mu = 0 makes its force zero (stated in the deck)
-    assert "coefficientFriction peratomtypepair 3 0 0 0 0 0 0 0 0 0" in text
+    assert "coefficientFriction peratomtypepair 3 " + "0.0 " * 9 in text
     assert "shear history" not in text and "pair/gran/local id delta" in text
 
 
@@ -90,7 +90,7 @@ def test_deck_without_gravity_has_no_gravity_fix():
 def test_deck_without_damper_has_no_damper_term():
     text = deck("conservative")
     assert not re.findall(r"damper(?!_analysis|_progress)", text.lower())
-    assert "variable box_force equal -400*x[31]-c_wall_force" in text
+    assert "variable box_force equal -400.0*x[31]-c_wall_force" in text
 
 
 def test_deck_without_settling_has_no_settling_run():
@@ -112,7 +112,7 @@ def test_harmonic_and_fixed_decks_have_no_ghost_box():
                                                "excitation": {"kind": "harmonic", "amplitude": 0.002,
                                                               "frequency": 20.0, "initial_displacement": None}},
                                  "effects": {"damper": False}})
-    assert "wiggle amplitude 0.002 0 0 period 0.050000000000000003" in harmonic
+    assert "wiggle amplitude 0.002 0 0 period 0.05" in harmonic
     assert "addforce" not in harmonic and "exclude type" not in harmonic
     fixed = deck("single_drop")
     assert "move/mesh" not in fixed and "addforce" not in fixed
