@@ -15,6 +15,11 @@ skip_unavailable_engines: false
 # Packing seeds: every case runs once per seed on every engine. DEM packings are chaotic,
 # so the spread over seeds is the yardstick of every comparison.
 seeds: [1, 2, 3]
+# A slow engine may run only the first N seeds. YADE costs ~35x the reference per step:
+# on one seed it takes ~50 min of the default run on 2 cores instead of ~2.5 h; its
+# agreement is then judged against the reference's seed spread.
+engine_seeds:
+  yade: 1
 
 # Scene overrides applied to every case after the study's own (dotted keys).
 # Assumption: a step of 0.2 of the critical step (eq. 8 with the tangential mode), about

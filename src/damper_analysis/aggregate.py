@@ -23,23 +23,29 @@ from .scene import Scene, load_scene
 from .studies import dotted_get
 
 MECHANISM_KEYS = ["damper", "normal", "tangential", "friction", "rolling", "pp", "pw"]
-FRACTIONS = ["collision", "friction", "damper", "pp", "pw"]
+FRACTIONS = ["collision", "friction", "damper", "contact", "pp", "pw"]
 
 
 def dissipation_fractions(metrics: dict) -> dict:
-    """Fractions of the total dissipation by group (NaN where not reported)."""
+    """Fractions of the total dissipation by group (NaN where not reported). `contact` is
+    everything but the damper (known even when an engine does not split it); pp and pw are
+    fractions of the contact dissipation."""
     d = metrics.get("dissipation") or {}
     total = metrics.get("e_diss_total")
     nan = math.nan
     if not total or not math.isfinite(total) or total <= 0:
         return {f"frac_{k}": nan for k in FRACTIONS}
     friction_parts = [d[k] for k in ("tangential", "friction", "rolling") if k in d]
+    damper = d.get("damper", 0.0)
+    contact = total - damper
+    split = d.get("pp", nan) + d.get("pw", nan)
     return {
         "frac_collision": d["normal"] / total if "normal" in d else nan,
         "frac_friction": sum(friction_parts) / total if friction_parts else nan,
-        "frac_damper": d["damper"] / total if "damper" in d else nan,
-        "frac_pp": d["pp"] / total if "pp" in d else nan,
-        "frac_pw": d["pw"] / total if "pw" in d else nan,
+        "frac_damper": damper / total,
+        "frac_contact": contact / total,
+        "frac_pp": d["pp"] / split if "pp" in d and split > 0 else nan,
+        "frac_pw": d["pw"] / split if "pw" in d and split > 0 else nan,
     }
 
 
@@ -112,24 +118,24 @@ def seed_stats(runs: pd.DataFrame) -> pd.DataFrame:
     return pd.DataFrame(out)
 
 
-def study_runs(study: str, cases: list[str], engines: list[str], seeds: list[int], run_dir: str, scene_file: str,
+def study_runs(study: str, runs: list[tuple[str, str, int]], run_dir: str, scene_file: str,
                threshold: float | None = None, parameter: str | None = None) -> tuple[pd.DataFrame, list[dict]]:
-    """Metrics of every run of one study, recomputed from the traces at `threshold`.
-    `run_dir` and `scene_file` are format strings with {study}, {case}, {engine}, {seed}."""
+    """Metrics of the runs (case, engine, seed) of one study, recomputed from the traces at
+    `threshold`. `run_dir` and `scene_file` are format strings with {study}, {case},
+    {engine}, {seed}."""
     from .runner import case_metrics
     from .trace import read_trace
 
-    rows, full = [], []
-    for case in cases:
-        for seed in seeds:
-            scene = load_scene(scene_file.format(study=study, case=case, seed=seed))
-            for engine in engines:
-                path = Path(run_dir.format(study=study, case=case, engine=engine, seed=seed))
-                trace = read_trace(path)
-                m = case_metrics(scene, trace, threshold)
-                keys = {"study": study, "case": case, "engine": engine, "seed": seed}
-                rows.append(run_row(m, scene, parameter=parameter, meta=trace.meta, **keys))
-                full.append({**keys, "metrics": m})
+    rows, full, scenes = [], [], {}
+    for case, engine, seed in runs:
+        if (case, seed) not in scenes:
+            scenes[(case, seed)] = load_scene(scene_file.format(study=study, case=case, seed=seed))
+        scene = scenes[(case, seed)]
+        trace = read_trace(Path(run_dir.format(study=study, case=case, engine=engine, seed=seed)))
+        m = case_metrics(scene, trace, threshold)
+        keys = {"study": study, "case": case, "engine": engine, "seed": seed}
+        rows.append(run_row(m, scene, parameter=parameter, meta=trace.meta, **keys))
+        full.append({**keys, "metrics": m})
     return pd.DataFrame(rows), full
 
 

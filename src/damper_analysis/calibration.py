@@ -24,7 +24,7 @@ from pathlib import Path
 
 import yaml
 
-from .studies import deep_merge
+from .studies import compose
 
 
 @dataclass
@@ -101,7 +101,7 @@ def evaluate_case(base: Path, overrides: dict, parameter: str, value: float, see
 
     times = []
     for seed in seeds:
-        scene = load_scene(base, deep_merge(dict(overrides), {"particles.seed": int(seed), parameter: value}))
+        scene = load_scene(base, compose(overrides, {"particles.seed": int(seed), parameter: value}))
         _, m = run_scene(scene, engine, workdir / f"{tag}_seed{seed}", threshold=threshold)
         times.append(float(m["decay_time"]))
     finite = [t for t in times if math.isfinite(t)]

@@ -152,13 +152,22 @@ def dissipation_plot(summary: pd.DataFrame, info: dict, engines: list[str], out:
     fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 0.22 * len(rows) + 1.5), sharey=True)
     y = np.arange(len(rows))[::-1]
     groups1 = [("frac_collision", "collision (normal)", "tab:red"), ("frac_friction", "friction (tangential)", "tab:olive"),
-               ("frac_damper", "box damper C", "tab:gray")]
+               ("frac_unsplit", "contact, not split by the engine", "tab:brown"), ("frac_damper", "box damper C", "tab:gray")]
     groups2 = [("frac_pp", "particle-particle", "tab:purple"), ("frac_pw", "particle-wall", "tab:cyan")]
+
+    def value(r, col):
+        if r not in idx.index:
+            return np.nan
+        row = idx.loc[r]
+        if col == "frac_unsplit":  # the contact dissipation an engine reports only as a whole
+            known = np.nan_to_num(row.get("frac_collision", np.nan)) + np.nan_to_num(row.get("frac_friction", np.nan))
+            return max(row.get("frac_contact", np.nan) - known, 0.0)
+        return row.get(col, np.nan)
+
     for ax, groups in ((a1, groups1), (a2, groups2)):
         left = np.zeros(len(rows))
         for col, label, color in groups:
-            vals = np.array([idx.loc[r, col] if r in idx.index and col in idx.columns else np.nan for r in rows], dtype=float)
-            v = np.nan_to_num(vals)
+            v = np.nan_to_num(np.array([value(r, col) for r in rows], dtype=float))
             ax.barh(y, v, left=left, color=color, label=label, height=0.8)
             left += v
         ax.set_xlim(0, 1.0)
@@ -166,7 +175,7 @@ def dissipation_plot(summary: pd.DataFrame, info: dict, engines: list[str], out:
         ax.legend(fontsize=7, loc="lower right")
     a1.set_yticks(y, [f"{s}/{info[s]['cases'][c]['label']} {e}" for s, c, e in rows], fontsize=7)
     a1.set_title("by mechanism", fontsize=9)
-    a2.set_title("by contact type (of the contact dissipation)", fontsize=9)
+    a2.set_title("contact dissipation by contact type", fontsize=9)
     fig.tight_layout()
     _save(fig, out)
 

@@ -7,8 +7,9 @@ runs every case on every engine for several packing seeds. A case may carry the 
 values (`paper: {simulated, measured}`, decay times in s) and a study may name the case
 the calibration fits (`fit:`); its other cases are predictions.
 
-Override order, later wins: study, case, the pipeline config's `overrides` (e.g. a shorter
-run), the packing seed, and last the calibrated value of the one fitted parameter.
+Override order, later wins: the pipeline config's `overrides` (defaults for every case,
+e.g. a coarser step), the study's, the case's, the packing seed, and last the calibrated
+value of the one fitted parameter. A None value removes the key from the base scene.
 Relative paths in a study file are relative to that file.
 """
 
@@ -20,7 +21,7 @@ from typing import Any
 
 import yaml
 
-from .scene import Scene, deep_merge, load_scene
+from .scene import Scene, load_scene
 
 SEED_KEY = "particles.seed"
 
@@ -126,7 +127,7 @@ def study_table(path: str | Path) -> StudyTable:
             paper = c.get("paper") or {}
             cases[cname] = Case(
                 study=sname, name=cname, label=str(c.get("label", cname)),
-                overrides=deep_merge(dict(common), c.get("overrides") or {}),
+                overrides=compose(common, c.get("overrides")),
                 paper_simulated=paper.get("simulated"), paper_measured=paper.get("measured"),
             )
         fit = s.get("fit")
@@ -151,16 +152,29 @@ def merge_tables(paths: list[str | Path]) -> dict[str, Study]:
     return out
 
 
+def compose(*layers: dict | None) -> dict:
+    """Override layers combined into one nested mapping, later layers winning; dotted keys
+    are expanded. Unlike `deep_merge`, a None (remove this key of the base scene) is kept as
+    a value, so that `load_scene` still removes the key when it applies the result."""
+    out: dict = {}
+    for layer in layers:
+        for key, value in (layer or {}).items():
+            if "." in key:
+                head, rest = key.split(".", 1)
+                key, value = head, {rest: value}
+            if isinstance(value, dict):
+                value = compose(value)
+                out[key] = compose(out[key], value) if isinstance(out.get(key), dict) else value
+            else:
+                out[key] = value
+    return out
+
+
 def case_overrides(case: Case, seed: int, extra: dict | None = None, calibrated: dict | None = None) -> dict:
     """The overrides of the base scene for one case at one packing seed (see the module
-    docstring for the order). `calibrated` is {dotted parameter: value}."""
-    out = deep_merge({}, case.overrides)
-    if extra:
-        out = deep_merge(out, extra)
-    out = deep_merge(out, {SEED_KEY: int(seed)})
-    if calibrated:
-        out = deep_merge(out, calibrated)
-    return out
+    docstring for the order): `extra` (the pipeline config's) first, then the case's, the
+    seed, and `calibrated` ({dotted parameter: value}) last."""
+    return compose(extra, case.overrides, {SEED_KEY: int(seed)}, calibrated)
 
 
 def resolve_case(study: Study, case: str, seed: int, extra: dict | None = None,
@@ -183,8 +197,8 @@ def write_resolved_scene(base: str | Path, overrides: dict, out: str | Path, *,
     from .scene import dump_scene
     from .timestep import stable_derived
 
-    extra = read_calibration(calibration) if calibration else {}
-    scene = load_scene(base, deep_merge(dict(overrides), extra) if extra else overrides)
+    extra = read_calibration(calibration) if calibration else None
+    scene = load_scene(base, compose(overrides, extra))
     stable_derived(scene)  # refuse an unstable step here, before any engine starts
     out = Path(out)
     out.parent.mkdir(parents=True, exist_ok=True)

@@ -90,14 +90,22 @@ RUN = "results/runs/{study}/{case}/{engine}/seed{seed}"
 SCENE = "results/scenes/{study}/{case}/seed{seed}.yaml"
 
 
-def runs_of(study, filename, engines=None):
+def seeds_of(engine):
+    """The seeds an engine runs: all, or the first `engine_seeds[engine]` of them."""
+    n = (config.get("engine_seeds") or {}).get(engine)
+    return SEEDS[:n] if n else SEEDS
+
+
+def run_keys(study):
+    """(case, engine, seed) of every run of a study."""
+    return [(c, e, seed) for c in STUDIES[study].cases for e in ENGINES for seed in seeds_of(e)]
+
+
+def runs_of(study, filename):
     """A file of every run of a study (all cases, engines, seeds)."""
-    s = STUDIES[study]
     return [
         f"{RUN}/{filename}".format(study=study, case=c, engine=e, seed=seed)
-        for c in s.cases
-        for e in (engines or ENGINES)
-        for seed in SEEDS
+        for c, e, seed in run_keys(study)
     ]
 
 
@@ -136,7 +144,7 @@ def case_overrides(wildcards):
 def fit_overrides(wildcards):
     """The fit case's overrides without a seed (the calibration sets its own seeds)."""
     s = STUDIES[wildcards.study]
-    return study_tables.deep_merge(dict(s.cases[s.fit].overrides), OVERRIDES)
+    return study_tables.compose(OVERRIDES, s.cases[s.fit].overrides)
 
 
 def engine_options(wildcards):

@@ -13,9 +13,7 @@ rule study_metrics:
         full="results/metrics/{study}.json",
     params:
         study=lambda w: w.study,
-        cases=lambda w: list(STUDIES[w.study].cases),
-        engines=ENGINES,
-        seeds=SEEDS,
+        runs=lambda w: run_keys(w.study),
         threshold=config["metrics"]["threshold"],
         parameter=CAL.get("parameter") if CAL["enabled"] else None,
     log:

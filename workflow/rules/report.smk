@@ -19,6 +19,7 @@ rule plot_decay:
         info=study_info(),
         engines=ENGINES,
         seeds=SEEDS,
+        runs=lambda w: run_keys(w.study),
     log:
         "logs/plot_decay/{study}.log",
     conda:

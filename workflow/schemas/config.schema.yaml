@@ -22,6 +22,15 @@ properties:
     items: {type: integer, minimum: 0}
     minItems: 1
     uniqueItems: true
+  engine_seeds:
+    type: object
+    description: an engine runs only the first N of `seeds` (a slow engine on fewer seeds)
+    properties:
+      reference: {type: integer, minimum: 1}
+      liggghts: {type: integer, minimum: 1}
+      yade: {type: integer, minimum: 1}
+    additionalProperties: false
+    default: {}
   overrides:
     type: object
     description: scene overrides applied to every case (dotted keys allowed)

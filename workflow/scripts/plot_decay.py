@@ -10,10 +10,7 @@ from damper_analysis.plots import decay_grid  # noqa: E402
 sm = snakemake  # noqa: F821
 p = sm.params
 traces = {}
-for case in p.info[p.study]["cases"]:
-    for engine in p.engines:
-        for seed in p.seeds:
-            path = f"results/runs/{p.study}/{case}/{engine}/seed{seed}/trace.csv"
-            traces[(case, engine, seed)] = pd.read_csv(path, usecols=["t", "box_x"])
+for (case, engine, seed), path in zip(p.runs, sm.input.traces):
+    traces[(case, engine, seed)] = pd.read_csv(path, usecols=["t", "box_x"])
 runs = pd.read_csv(sm.input.runs)
 decay_grid(traces, p.info, p.study, p.engines, p.seeds, runs, sm.output[0])

@@ -8,7 +8,7 @@ from damper_analysis.aggregate import study_runs  # noqa: E402
 
 sm = snakemake  # noqa: F821
 p = sm.params
-runs, full = study_runs(p.study, p.cases, p.engines, p.seeds,
+runs, full = study_runs(p.study, [tuple(r) for r in p.runs],
                         run_dir="results/runs/{study}/{case}/{engine}/seed{seed}",
                         scene_file="results/scenes/{study}/{case}/seed{seed}.yaml",
                         threshold=p.threshold, parameter=p.get("parameter"))

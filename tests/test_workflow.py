@@ -1,0 +1,207 @@
+"""The Snakemake pipeline: lint, the plan of the default config, the tiny end-to-end run
+on every landed engine (summary contents, not only files), a failing case, and reruns.
+
+Every run happens in a temporary working directory (`snakemake --directory`), so the
+repository's results/ are never touched. Engines are real (no mocks)."""
+
+from __future__ import annotations
+
+import math
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import pandas as pd
+import pytest
+import yaml
+
+from damper_analysis.studies import study_table
+
+REPO = Path(__file__).resolve().parents[1]
+SNAKEMAKE = str(Path(sys.executable).with_name("snakemake"))
+TINY = REPO / ".test" / "config" / "config.yaml"
+BASELINE = REPO / "config" / "scenes" / "baseline.yaml"
+
+
+def snakemake(workdir: Path, *args: str, configfile: Path | None = None, timeout: float = 600) -> subprocess.CompletedProcess:
+    cmd = [SNAKEMAKE, "-s", str(REPO / "Snakefile"), "--directory", str(workdir),
+           "--profile", str(REPO / "profiles" / "default")]
+    if configfile is not None:
+        cmd += ["--configfile", str(configfile)]
+    cmd += ["--cores", "2"]  # after --configfile, which takes several values
+    return subprocess.run(cmd + list(args), capture_output=True, text=True, timeout=timeout)
+
+
+def planned_jobs(output: str, rule: str) -> list[dict]:
+    """Wildcards of every job of `rule` in a dry-run listing."""
+    jobs = []
+    for block in re.split(r"\n(?=(?:local)?rule \w+:)", output):
+        if re.match(rf"(?:local)?rule {rule}:", block.strip()):
+            m = re.search(r"wildcards: ([^\n]+)", block)
+            jobs.append(dict(kv.split("=", 1) for kv in m.group(1).split(", ")) if m else {})
+    return jobs
+
+
+def test_lint_reports_nothing():
+    out = subprocess.run([SNAKEMAKE, "--lint"], cwd=REPO, capture_output=True, text=True, timeout=300)
+    assert out.returncode == 0, out.stdout + out.stderr
+    assert "Congratulations, your workflow is in a good condition!" in out.stdout + out.stderr
+
+
+def test_dry_run_plans_every_case_of_the_default_config(tmp_path):
+    out = snakemake(tmp_path, "-n", configfile=REPO / "config" / "config.yaml")
+    assert out.returncode == 0, out.stderr[-3000:]
+    cfg = yaml.safe_load((REPO / "config" / "config.yaml").read_text())
+    table = study_table(REPO / cfg["studies"][0])
+    limit = cfg.get("engine_seeds") or {}
+    seeds = {e: cfg["seeds"][: limit.get(e, len(cfg["seeds"]))] for e in cfg["engines"]}
+    expected = {(s, c, e, str(seed)) for s, st in table.studies.items() for c in st.cases
+                for e in cfg["engines"] for seed in seeds[e]}
+    planned = {(j["study"], j["case"], j["engine"], j["seed"]) for j in planned_jobs(out.stdout, "run_case")}
+    assert planned == expected
+    assert len(expected) == 10 * sum(len(v) for v in seeds.values())  # the paper's 10 cases of Table 2
+    assert len(cfg["seeds"]) >= 3 and set(cfg["engines"]) == {"reference", "liggghts", "yade"}
+    assert {j["study"] for j in planned_jobs(out.stdout, "calibrate")} == set(table.studies)
+    assert len(planned_jobs(out.stdout, "run_verification")) == len(cfg["verification"]["restitution"]) * len(cfg["engines"])
+
+
+@pytest.fixture(scope="module")
+def tiny(tmp_path_factory):
+    """The tiny config run end to end, and its report."""
+    work = tmp_path_factory.mktemp("tiny")
+    run = snakemake(work, configfile=TINY, timeout=900)
+    assert run.returncode == 0, (run.stdout + run.stderr)[-5000:]
+    report = snakemake(work, "--report", "report.html", configfile=TINY)
+    assert report.returncode == 0, report.stderr[-3000:]
+    return work
+
+
+@pytest.mark.slow
+@pytest.mark.engine
+def test_tiny_pipeline_summary(tiny):
+    cfg = yaml.safe_load(TINY.read_text())
+    table = study_table(REPO / cfg["studies"][0])
+    summary = pd.read_csv(tiny / "results" / "summary.csv")
+    engines = sorted(summary["engine"].unique())
+    assert "reference" in engines
+    # Every study x case x engine present, every seed run and decayed inside the run.
+    expected = {(s, c, e) for s, st in table.studies.items() for c in st.cases for e in engines}
+    assert set(zip(summary["study"], summary["case"], summary["engine"])) == expected
+    assert (summary["n_seeds"] == len(cfg["seeds"])).all()
+    assert (summary["n_decayed"] == summary["n_seeds"]).all()
+    duration = 0.05
+    assert ((summary["decay_time_mean"] > 0) & (summary["decay_time_mean"] < duration)).all()
+    for col in ["decay_time_std", "reference_mean", "difference", "tolerance", "frac_damper", "us_per_step"]:
+        assert summary[col].map(math.isfinite).all(), col
+    assert summary["agrees_with_reference"].isin([True, False]).all()
+    assert summary["trend_matches_paper"].isin([True, False]).all()
+    assert set(summary["role"]) == {"fitted", "predicted"}
+    # The energy balance of every run closes to 1 % of the initial energy (the reference's
+    # tallies are exact to O(dt^2); LIGGGHTS and YADE close theirs from stored energies).
+    assert (summary["balance_residual_max"] < 1e-2).all()
+
+
+@pytest.mark.slow
+@pytest.mark.engine
+def test_tiny_pipeline_calibration_is_reproduced_by_the_fitted_case(tiny):
+    """The fitted case's reference run at a calibration seed is the very scene the
+    calibration evaluated last-best, so its decay time is the calibration's (the reference
+    solver is deterministic): the fit really reached the study's cases."""
+    cal = pd.read_csv(tiny / "results" / "summary" / "calibration.csv")
+    runs = pd.read_csv(tiny / "results" / "summary" / "runs.csv")
+    cfg = yaml.safe_load(TINY.read_text())
+    seed = cfg["calibration"]["seeds"][0]
+    for _, c in cal.iterrows():
+        assert c["bracketed"], c["study"]
+        r = runs[(runs["study"] == c["study"]) & (runs["case"] == c["case"]) & (runs["engine"] == "reference")
+                 & (runs["seed"] == seed)]
+        assert r["decay_time"].iloc[0] == pytest.approx(c["achieved_decay_time"], rel=1e-9)
+        assert r["parameter_value"].iloc[0] == pytest.approx(c["value"], rel=1e-12)
+        # Achieved within twice the tolerance even when not converged within the budget.
+        assert abs(c["relative_error"]) < 2 * cfg["calibration"]["tolerance"]
+
+
+@pytest.mark.slow
+@pytest.mark.engine
+def test_tiny_pipeline_verification_and_report(tiny):
+    ver = pd.read_csv(tiny / "results" / "verification.csv")
+    # Scene restitution is the achieved one: every adapter maps it to its engine's input.
+    # 0.02 absolute covers the sampled energy and YADE's clipped-law correction.
+    assert (abs(ver["achieved"] - ver["target"]) < 0.02).all(), ver.to_string()
+    assert (ver["bounces"] == 1).all()
+    t2 = pd.read_csv(tiny / "results" / "summary" / "table2.csv")
+    assert len(t2) == 4 and t2["reference_mean"].map(math.isfinite).all()
+    html = (tiny / "report.html").read_text(errors="replace")
+    assert len(html) > 100_000 and "table2" in html and "summary.csv" in html
+
+
+def _mini(work: Path, cases: dict, engines=("reference",)) -> Path:
+    """A reference-only config of one tiny study in `work`; returns the config path."""
+    tiny_overrides = {
+        "container.mass": 0.02, "container.stiffness": 8000.0, "container.damper": 3.0,
+        "container.excitation.initial_displacement": 0.001, "numerics.duration": 0.02,
+        "numerics.settling_time": 0.01, "numerics.output_interval": 0.0002, "particles.count": 4,
+    }
+    study = {"base": str(BASELINE), "studies": {"mini": {"overrides": tiny_overrides,
+                                                        "cases": {k: {"overrides": v} for k, v in cases.items()}}}}
+    (work / "config" / "studies").mkdir(parents=True, exist_ok=True)
+    (work / "config" / "studies" / "mini.yaml").write_text(yaml.safe_dump(study))
+    cfg = yaml.safe_load(TINY.read_text())
+    cfg.update(studies=["config/studies/mini.yaml"], engines=list(engines), seeds=[1],
+               skip_unavailable_engines=False)
+    cfg["calibration"] = {"enabled": False}
+    cfg["verification"] = {"enabled": False}
+    path = work / "config" / "config.yaml"
+    path.write_text(yaml.safe_dump(cfg))
+    return path
+
+
+def _targets(cases) -> list[str]:
+    return [f"results/runs/mini/{c}/reference/seed1/trace.csv" for c in cases]
+
+
+def test_failing_case_names_its_log_and_leaves_no_result(tmp_path):
+    # An unstable step the scene explicitly allows: it passes validation and blows up in
+    # the engine at run time (the reference solver detects NaN/inf and raises).
+    boom = {"numerics.allow_unstable_timestep": True, "numerics.timestep": 2e-4, "numerics.timestep_fraction": None}
+    cfg = _mini(tmp_path, {"ok": {}, "boom": boom})
+    out = snakemake(tmp_path, *_targets(["ok", "boom"]), configfile=cfg)
+    text = out.stdout + out.stderr
+    assert out.returncode != 0
+    log = "results/runs/mini/boom/reference/seed1/run.log"
+    assert log in text
+    run = tmp_path / "results" / "runs" / "mini" / "boom" / "reference" / "seed1"
+    assert "NaN/inf" in (run / "run.log").read_text()
+    assert (run / "reference.log").is_file()  # the engine's own log is kept beside it
+    for name in ("trace.csv", "trace.json", "metrics.json"):
+        assert not (run / name).exists(), name
+    # keep-going: the good case finished.
+    assert (tmp_path / _targets(["ok"])[0]).is_file()
+    # A rerun does not take the failed case for done: it plans it again, and only it.
+    again = snakemake(tmp_path, "-n", *_targets(["ok", "boom"]), configfile=cfg)
+    assert again.returncode == 0, again.stderr[-2000:]
+    assert [j["case"] for j in planned_jobs(again.stdout, "run_case")] == ["boom"]
+
+
+def test_changing_one_case_reruns_only_that_case(tmp_path):
+    cfg = _mini(tmp_path, {"a": {"particles.count": 4}, "b": {"particles.count": 5}})
+    first = snakemake(tmp_path, *_targets(["a", "b"]), configfile=cfg)
+    assert first.returncode == 0, (first.stdout + first.stderr)[-3000:]
+    same = snakemake(tmp_path, "-n", *_targets(["a", "b"]), configfile=cfg)
+    assert planned_jobs(same.stdout, "run_case") == [], same.stdout[-2000:]
+    # Edit case b only.
+    study_file = tmp_path / "config" / "studies" / "mini.yaml"
+    study = yaml.safe_load(study_file.read_text())
+    study["studies"]["mini"]["cases"]["b"]["overrides"]["particles.count"] = 6
+    study_file.write_text(yaml.safe_dump(study))
+    edited = snakemake(tmp_path, "-n", *_targets(["a", "b"]), configfile=cfg)
+    assert edited.returncode == 0, edited.stderr[-2000:]
+    assert [j["case"] for j in planned_jobs(edited.stdout, "run_case")] == ["b"]
+    assert [j["case"] for j in planned_jobs(edited.stdout, "resolve_scene")] == ["b"]
+    rerun = snakemake(tmp_path, *_targets(["a", "b"]), configfile=cfg)
+    assert rerun.returncode == 0, (rerun.stdout + rerun.stderr)[-3000:]
+    # A new mtime of the study file without a change of any case reruns nothing.
+    study_file.write_text(study_file.read_text() + "# a comment\n")
+    touched = snakemake(tmp_path, "-n", *_targets(["a", "b"]), configfile=cfg)
+    assert planned_jobs(touched.stdout, "run_case") == [], touched.stdout[-2000:]
