@@ -21,7 +21,7 @@ from numba import njit
 SQRT_FIVE_SIXTHS = 0.91287092917527685576161630466800355658790782499663875
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def effective_moduli(a_i, a_j, b_i, b_j):
     """Yeff = 1/((1-nu_i^2)/E_i + (1-nu_j^2)/E_j),  Geff = 1/(2(2-nu_i)(1+nu_i)/E_i + ...).
 
@@ -30,7 +30,7 @@ def effective_moduli(a_i, a_j, b_i, b_j):
     return 1.0 / (a_i + a_j), 1.0 / (b_i + b_j)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def hertz_normal(yeff, reff, meff, beta, delta, vn):
     """Hertz normal force with the LIGGGHTS delta^(1/4)-weighted dashpot.
 
@@ -50,7 +50,7 @@ def hertz_normal(yeff, reff, meff, beta, delta, vn):
     return fn_el, fn_damp, kn, 0.4 * fn_el * delta
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def mindlin_tangential_coefficients(geff, reff, meff, beta, delta):
     """kt = St = 8 Geff sqrt(reff delta);  gammat = -2 sqrt(5/6) beta sqrt(St meff)."""
     st = 8.0 * geff * math.sqrt(reff * delta)
@@ -58,7 +58,7 @@ def mindlin_tangential_coefficients(geff, reff, meff, beta, delta):
     return st, gammat
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def tangential_history(s1, s2, s3, vt1, vt2, vt3, en1, en2, en3, kt, gammat, mu, fn, dt_shear):
     """LIGGGHTS ``tangential_model_history``: an incremental tangential spring with Coulomb cap.
 
@@ -119,7 +119,7 @@ def tangential_history(s1, s2, s3, vt1, vt2, vt3, en1, en2, en3, kt, gammat, mu,
     return s1, s2, s3, fs1, fs2, fs3, fd1, fd2, fd3, slip, stored
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def rolling_cdt(w1, w2, w3, en1, en2, en3, mur, fn_elastic, arm):
     """LIGGGHTS ``rolling_model_cdt``: constant directional torque against relative rolling.
 
@@ -140,7 +140,7 @@ def rolling_cdt(w1, w2, w3, en1, en2, en3, mur, fn_elastic, arm):
     return 0.0, 0.0, 0.0
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def cross(a1, a2, a3, b1, b2, b3):
     return a2 * b3 - a3 * b2, a3 * b1 - a1 * b3, a1 * b2 - a2 * b1
 

@@ -1,11 +1,12 @@
 """The compiled time-step kernels.
 
-``make_stepper(gravity, friction, rolling, damper, box_motion)`` returns a pair of ``@njit``
-functions ``(setup, run_steps)`` in which the five flags are closure constants: numba
-freezes them at compile time, so the branch of an effect that is off is pruned before
-LLVM sees it (no tangential history, no rolling torque, no damper term, ... is ever
-executed or even compiled for a scene without that effect).  Kernels are cached per flag
-combination in-process (``functools.lru_cache``) and on disk (``cache=True``).
+``make_stepper(gravity, friction, rolling, damper, box_motion)`` returns the ``@njit``
+kernels of one combination of effects (``Kernels``: ``setup``, ``run_steps`` and the parts
+they are made of).  The five flags are closure constants, which numba freezes at compile
+time: the branch of an effect that is off is constant-folded away, so a scene without
+friction runs, and even contains, no tangential code (tests check the LLVM IR).  Kernels
+are cached per combination in-process (``functools.lru_cache``) and on disk (numba
+``cache=True``; see "disk cache" below for what that takes with closures).
 
 One step is LIGGGHTS' ``fix nve/sphere`` velocity Verlet:
 
@@ -14,18 +15,22 @@ One step is LIGGGHTS' ``fix nve/sphere`` velocity Verlet:
     F, T = forces(x, v_half, omega_half)        (dashpots see the half-step velocities)
     v += dt/2 F/m,  omega += dt/2 T/I
 
-Energy tallies.  The two half-kicks that force F_n gives are exactly an energy change
-dt/2 F_n . (v_{n-1/2} + v_n)/2 + dt/2 F_n . (v_n + v_{n+1/2})/2 = dt F_n . v_n + O(dt^3):
+The force evaluation is composed of one small function per effect (contact.py): Hertz
+normal force, history tangential force, CDT rolling torque; gravity and the box force
+(spring, dashpot, wall reactions) are a few lines in ``compute_forces``.
+
+Energy tallies.  The two half-kicks that force F_n gives change the kinetic energy by
+dt/2 F_n . (v_{n-1/2} + v_n)/2 + dt/2 F_n . (v_n + v_{n+1/2})/2 = dt F_n . v_n + O(dt^3),
 so the power of every dissipative force is sampled as F_n . v_n *after* the closing
-half-kick, and integrated with the trapezoid rule.  To get those powers without a second
+half-kick and integrated with the trapezoid rule.  To get those powers without a second
 pass over the contacts, the force and torque of each mechanism (normal dashpot, tangential
 dashpot, tangential spring, rolling torque; particle-particle and particle-wall apart)
-are accumulated per body in ``catF``/``catT`` (the box gets the reactions in ``catFbox``);
-sum_i F_i . v_i + T_i . omega_i then is the total power of that mechanism's pair forces at
-the contact points (their relative velocity), box included.
-Friction slip (Coulomb truncation) is tallied from the energy the truncation removes
-from the spring.  Everything else (Hertz spring, box spring, gravity) is conservative and
-is stored, not tallied; the balance then closes to the O(dt^2) energy error of Verlet.
+are accumulated per body in ``catF``/``catT`` (the box gets the wall reactions in
+``catFbox``); sum_i F_i . v_i + T_i . omega_i (+ F_box V) is then the total power of that
+mechanism at the contact points.  Coulomb slip is booked per contact when the spring is
+capped (mu |Fn| times the slip).  The Hertz spring, the box spring and gravity are
+conservative: their energy is stored, not tallied, and the balance closes to the O(dt^2)
+energy error of velocity Verlet.
 """
 from __future__ import annotations
 
@@ -55,20 +60,44 @@ NCAT = 8
 # --- further power-integrated tallies
 A_DAMPER = 8                      # box dashpot C V^2
 A_INPUT = 9                       # harmonic: power of the walls on the particles
-A_SLIP_PP, A_SLIP_PW = 10, 11     # Coulomb truncation (event-based, not a power)
+A_SLIP_PP, A_SLIP_PW = 10, 11     # Coulomb slip work (booked per contact, not a power)
 NACC = 12
 # --- box state
 B_X, B_V, B_VH, B_F, B_REACT, B_STEP = 0, 1, 2, 3, 4, 5
 NBOX = 6
 # --- parameters
 (P_DT, P_LX, P_LY, P_LZ, P_G, P_BETA_PP, P_BETA_PW, P_MU_PP, P_MU_PW, P_MUR_PP, P_MUR_PW,
- P_AW, P_BW, P_M, P_K, P_C, P_A, P_OMH, P_X0) = range(19)
-NPRM = 19
+ P_AW, P_BW, P_M, P_K, P_C, P_A, P_OMH) = range(18)
+NPRM = 18
 # --- instantaneous state / diagnostics
 S_EN, S_ET_PP, S_ET_PW, S_MAXOV, S_MAXFN, S_OVERFLOW, S_NCONT_PP, S_NCONT_PW = range(8)
 NST = 8
 
 FREE, HARMONIC, FIXED = 0, 1, 2
+_MOTION_CODE = {"free": FREE, "harmonic": HARMONIC, "fixed": FIXED}
+
+# half-shell stencil: the 13 neighbour cells "after" a cell, so that each pair of cells is
+# visited once (pairs inside one cell are handled separately)
+_STENCIL = np.array([(dx, dy, dz) for dz in (-1, 0, 1) for dy in (-1, 0, 1) for dx in (-1, 0, 1)
+                     if (dz > 0) or (dz == 0 and dy > 0) or (dz == 0 and dy == 0 and dx > 0)],
+                    dtype=np.int64)
+
+
+# the six planes: x-min, x-max, y-min, y-max, floor, lid; normals point into the box
+_WALL_NORMALS = np.array([(1.0, 0.0, 0.0), (-1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, -1.0, 0.0),
+                          (0.0, 0.0, 1.0), (0.0, 0.0, -1.0)])
+
+# --- disk cache.  numba keys the cache of a closure on its bytecode and a pickle of its
+# closure variables, and it checks only the source file of the function itself.  Three
+# things follow for the kernels below, which are closures calling closures and inlining
+# the law from contact.py:
+#  1. the source hash of contact.py and kernels.py is a closure constant (SRC), so editing
+#     the law invalidates the cached kernels;
+#  2. a numba dispatcher pickles with a random uuid, so each kernel gets a reproducible one
+#     (_stable_identity) or every process would miss the cache;
+#  3. compiled closures are named by qualified name plus a per-process counter, so each
+#     kernel's name carries its flag combination (see make_stepper.kernel), or two
+#     combinations loaded from the cache in one process could link each other's code.
 
 
 def _source_key() -> int:
@@ -97,23 +126,11 @@ def _stable_identity(dispatcher, name, key):
     except Exception:  # pragma: no cover - numba internals changed
         pass
     return dispatcher
-_MOTION_CODE = {"free": FREE, "harmonic": HARMONIC, "fixed": FIXED}
-
-# half-shell stencil: the 13 neighbour cells "after" a cell, so that each pair of cells is
-# visited once (pairs inside one cell are handled separately)
-_STENCIL = np.array([(dx, dy, dz) for dz in (-1, 0, 1) for dy in (-1, 0, 1) for dx in (-1, 0, 1)
-                     if (dz > 0) or (dz == 0 and dy > 0) or (dz == 0 and dy == 0 and dx > 0)],
-                    dtype=np.int64)
 
 
-# the six planes: x-min, x-max, y-min, y-max, floor, lid; normals point into the box
-_WALL_NORMALS = np.array([(1.0, 0.0, 0.0), (-1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, -1.0, 0.0),
-                          (0.0, 0.0, 1.0), (0.0, 0.0, -1.0)])
-
-
-@njit(cache=True)
+@njit(cache=True, error_model="numpy", inline="always")
 def touching(pos, radius, i, j):
-    """Cheap overlap test done before the (not inlined) contact evaluation."""
+    """Cheap overlap test, so that the contact evaluation only runs for touching pairs."""
     d1 = pos[i, 0] - pos[j, 0]
     d2 = pos[i, 1] - pos[j, 1]
     d3 = pos[i, 2] - pos[j, 2]
@@ -121,7 +138,7 @@ def touching(pos, radius, i, j):
     return d1 * d1 + d2 * d2 + d3 * d3 < rs * rs
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def build_cells(pos, x_lo, ly, cell, grid, cell_head, cell_fill, cell_items, pcell):
     """Linked cells in the box frame by counting sort: O(N + n_cells), deterministic order.
 
@@ -154,7 +171,7 @@ def build_cells(pos, x_lo, ly, cell, grid, cell_head, cell_fill, cell_items, pce
         cell_fill[c] += 1
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy", inline="always")
 def add_pair_category(catF, catT, cat, i, j, g1, g2, g3, en1, en2, en3, cri, crj, with_torque):
     """Book the tangential/normal force g (on i; -g on j) of one mechanism on both bodies."""
     catF[cat, i, 0] += g1
@@ -173,7 +190,7 @@ def add_pair_category(catF, catT, cat, i, j, g1, g2, g3, en1, en2, en3, cri, crj
         catT[cat, j, 2] -= crj * q3
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy", inline="always")
 def add_wall_category(catF, catT, catFbox, cat, i, g1, g2, g3, en1, en2, en3, cr, with_torque):
     """Book the force g of one mechanism on particle i; the box gets the reaction -g (x only
     matters: the box moves along x)."""
@@ -222,26 +239,28 @@ def make_stepper(gravity: bool, friction: bool, rolling: bool, damper: bool, box
     STENCIL = _STENCIL
     NSTENCIL = _STENCIL.shape[0]
     WALL_NORMALS = _WALL_NORMALS
-    # numba's disk cache checks only the file a function is defined in; the kernels inline
-    # the law from contact.py, so its hash is made a closure constant (part of the key)
-    SRC = _SOURCE_KEY
+    SRC = _SOURCE_KEY            # see "disk cache" above
     KEY = f"{GRAVITY}-{FRICTION}-{ROLLING}-{DAMPER}-{MOTION}-{cache}-{SRC}"
     TAG = f"g{GRAVITY:d}f{FRICTION:d}r{ROLLING:d}d{DAMPER:d}_{box_motion}"
 
-    def kernel(fn):
-        """@njit with a name per flag combination: numba names compiled closures by
-        qualified name plus a per-process counter, so two combinations loaded from the
-        disk cache could otherwise link against each other's inner functions."""
+    def kernel(fn, inline="never"):
+        """@njit, named per flag combination (see "disk cache" above)."""
         fn.__name__ = f"{fn.__name__}_{TAG}"
         fn.__qualname__ = f"{fn.__qualname__}_{TAG}"
-        return _stable_identity(njit(cache=cache)(fn), fn.__name__, KEY)
+        jit = njit(cache=cache, error_model="numpy", inline=inline)
+        return _stable_identity(jit(fn), fn.__name__, KEY)
+
+    def inlined_kernel(fn):
+        # the contact kernels take ~25 arrays: as real calls, numba's reference counting
+        # of every array argument would cost ~1 us per contact; inlined it vanishes
+        return kernel(fn, inline="always")
 
     # ------------------------------------------------------------- particle-particle
-    @kernel
+    @inlined_kernel
     def pp_contact(i, j, dt_shear, pos, vel, omega, force, torque, mass, radius, amat, bmat,
                    prm, h_par, h_sh, h_cnt, h_par2, h_sh2, h_cnt2, catF, catT, acc, st):
         """One sphere-sphere contact, i < j (the history is stored in row i)."""
-        if SRC == 0:           # never: see SRC above
+        if SRC == 0:           # never true; makes SRC part of the cache key (see "disk cache")
             return
         d1 = pos[i, 0] - pos[j, 0]
         d2 = pos[i, 1] - pos[j, 1]
@@ -358,13 +377,13 @@ def make_stepper(gravity: bool, friction: bool, rolling: bool, damper: bool, box
             st[S_MAXFN] = abs(fn)
 
     # ------------------------------------------------------------- particle-wall
-    @kernel
+    @inlined_kernel
     def pw_contact(i, w, dist, en1, en2, en3, vwx, dt_shear, vel, omega, force, torque, mass,
                    radius, amat, bmat, prm, wsh, catF, catT, catFbox, acc, st, box):
         """Particle i against analytic plane w at distance dist (centre to plane), unit
         normal en pointing into the box, plane velocity (vwx, 0, 0).  As fix wall/gran:
         reff = r_i, meff = m_i, the wall's own E, nu."""
-        if SRC == 0:           # never: see SRC above
+        if SRC == 0:           # never true; makes SRC part of the cache key (see "disk cache")
             return
         ri = radius[i]
         delta = ri - dist
@@ -444,7 +463,7 @@ def make_stepper(gravity: bool, friction: bool, rolling: bool, damper: bool, box
     def compute_forces(dt_shear, hold, pos, vel, omega, force, torque, mass, radius, amat, bmat,
                        box, prm, grid, cellsz, cell_head, cell_fill, cell_items, pcell,
                        h_par, h_sh, h_cnt, h_par2, h_sh2, h_cnt2, wsh, catF, catT, catFbox, acc, st):
-        if SRC == 0:           # never: see SRC above
+        if SRC == 0:           # never true; makes SRC part of the cache key (see "disk cache")
             return
         n = pos.shape[0]
         for i in range(n):
@@ -493,21 +512,22 @@ def make_stepper(gravity: bool, friction: bool, rolling: bool, damper: bool, box
                     c = (iz * ncy + iy) * ncx + ix
                     for p in range(cell_head[c], cell_head[c + 1]):
                         i = cell_items[p]
-                        for q in range(p + 1, cell_head[c + 1]):
-                            j = cell_items[q]
-                            if not touching(pos, radius, i, j):
-                                continue
-                            pp_contact(min(i, j), max(i, j), dt_shear, pos, vel, omega, force,
-                                       torque, mass, radius, amat, bmat, prm, h_par, h_sh, h_cnt,
-                                       h_par2, h_sh2, h_cnt2, catF, catT, acc, st)
-                        for s in range(NSTENCIL):
-                            jx = ix + STENCIL[s, 0]
-                            jy = iy + STENCIL[s, 1]
-                            jz = iz + STENCIL[s, 2]
-                            if jx < 0 or jx >= ncx or jy < 0 or jy >= ncy or jz < 0 or jz >= ncz:
-                                continue
-                            c2 = (jz * ncy + jy) * ncx + jx
-                            for q in range(cell_head[c2], cell_head[c2 + 1]):
+                        # s = 0: the rest of i's own cell; s >= 1: the half-shell neighbours
+                        # (one call site, so the contact kernel is inlined once)
+                        for s in range(NSTENCIL + 1):
+                            if s == 0:
+                                q0 = p + 1
+                                q1 = cell_head[c + 1]
+                            else:
+                                jx = ix + STENCIL[s - 1, 0]
+                                jy = iy + STENCIL[s - 1, 1]
+                                jz = iz + STENCIL[s - 1, 2]
+                                if jx < 0 or jx >= ncx or jy < 0 or jy >= ncy or jz < 0 or jz >= ncz:
+                                    continue
+                                c2 = (jz * ncy + jy) * ncx + jx
+                                q0 = cell_head[c2]
+                                q1 = cell_head[c2 + 1]
+                            for q in range(q0, q1):
                                 j = cell_items[q]
                                 if not touching(pos, radius, i, j):
                                     continue
@@ -567,7 +587,7 @@ def make_stepper(gravity: bool, friction: bool, rolling: bool, damper: bool, box
     @kernel
     def sample_powers(hold, vel, omega, box, prm, catF, catT, catFbox, pw):
         """Power delivered by each mechanism at the current (full-step) velocities."""
-        if SRC == 0:           # never: see SRC above
+        if SRC == 0:           # never true; makes SRC part of the cache key (see "disk cache")
             return
         n = vel.shape[0]
         V = box[B_V]
@@ -604,7 +624,7 @@ def make_stepper(gravity: bool, friction: bool, rolling: bool, damper: bool, box
     def setup(hold, pos, vel, omega, force, torque, mass, radius, amat, bmat, box, prm, grid,
               cellsz, cell_head, cell_fill, cell_items, pcell, h_par, h_sh, h_cnt, h_par2, h_sh2,
               h_cnt2, wsh, catF, catT, catFbox, acc, st, plast):
-        if SRC == 0:           # never: see SRC above
+        if SRC == 0:           # never true; makes SRC part of the cache key (see "disk cache")
             return
         compute_forces(0.0, hold, pos, vel, omega, force, torque, mass, radius, amat, bmat, box,
                        prm, grid, cellsz, cell_head, cell_fill, cell_items, pcell, h_par, h_sh,
@@ -616,7 +636,7 @@ def make_stepper(gravity: bool, friction: bool, rolling: bool, damper: bool, box
                   radius, amat, bmat, box, prm, grid, cellsz, cell_head, cell_fill, cell_items,
                   pcell, h_par, h_sh, h_cnt, h_par2, h_sh2, h_cnt2, wsh, catF, catT, catFbox,
                   acc, st, plast, pnow):
-        if SRC == 0:           # never: see SRC above
+        if SRC == 0:           # never true; makes SRC part of the cache key (see "disk cache")
             return
         n = pos.shape[0]
         dt = prm[P_DT]

@@ -45,18 +45,20 @@ def lattice_positions(n, radius, box_size, gap=None, seed=0, x_center=0.0):
 
 def baseline_free_decay(n=70, *, dt=2e-7, duration=0.05, output_interval=1e-3, settle_time=0.01,
                         restitution=0.5, friction=0.3, rolling=None, gravity=9.81, damper=0.5,
-                        x0=5e-3, frequency=10.0, seed=0, **overrides) -> Problem:
+                        x0=5e-3, frequency=10.0, seed=0, lattice_gap=None, **overrides) -> Problem:
     """The project's free-decay baseline with n steel 4 mm spheres (see module docstring).
 
     ``damper`` is C in N s/m (assumed 0.5: rail friction stand-in, box damping ratio
     C / (2 sqrt(k M)) = 0.04 for 70 spheres); None switches the damper off.
+    The spheres start at rest on a jittered cubic lattice with gaps ``lattice_gap``
+    (default 0.1 d) and fall onto the floor during ``settle_time``.
     """
     r = 2e-3
     scale = (n / 70.0) ** (1.0 / 3.0)
     box = (0.04 * scale, 0.02 * scale, 0.02 * scale)
     M = 0.1 * n / 70.0
     k = M * (2 * math.pi * frequency) ** 2
-    pos = lattice_positions(n, r, box, seed=seed, x_center=x0)
+    pos = lattice_positions(n, r, box, gap=lattice_gap, seed=seed, x_center=x0)
     kw = dict(
         radius=np.full(n, r), density=np.full(n, STEEL["density"]),
         youngs=np.full(n, STEEL["youngs"]), poisson=np.full(n, STEEL["poisson"]),

@@ -85,7 +85,6 @@ def simulate(p: Problem, progress=None) -> Result:
     prm[K.P_C] = p.box_damper or 0.0
     prm[K.P_A] = p.harmonic_amplitude or 0.0
     prm[K.P_OMH] = 2.0 * math.pi * (p.harmonic_frequency or 0.0)
-    prm[K.P_X0] = p.box_x0
 
     grid, cellsz = _grid(p.box_size, 2.0 * float(np.max(radius)))
     ncell = int(np.prod(grid))
@@ -169,8 +168,13 @@ def simulate(p: Problem, progress=None) -> Result:
     chunk = max(1, total // 100)
     done = 0
 
+    last_reported = -total
+
     def report():
-        if progress is not None:
+        # about every 1 % of all steps (settling included), and at the end
+        nonlocal last_reported
+        if progress is not None and (done - last_reported >= chunk or done == total):
+            last_reported = done
             progress(min(1.0, done / total))
 
     # ---------------------------------------------------------------- settling stage
@@ -282,6 +286,7 @@ def simulate(p: Problem, progress=None) -> Result:
     if not out_steps or out_steps[-1] != n_run:
         out_steps.append(n_run)
     t_r0 = time.perf_counter()
+    c_r0 = time.process_time()
     k = 0
     for target in out_steps:
         while k < target:
@@ -293,6 +298,7 @@ def simulate(p: Problem, progress=None) -> Result:
             report()
         record()
     t_end = time.perf_counter()
+    c_end = time.process_time()
 
     columns = {key: np.asarray(v) for key, v in rows.items()}
     stepping = (t_end - t_s0)
@@ -311,7 +317,10 @@ def simulate(p: Problem, progress=None) -> Result:
         "dt": dt,
         "n_outputs": len(columns["t"]),
         "history_capacity": maxc if friction else 0,
-        "run_seconds": t_end - t_r0,
+        "run_seconds": t_end - t_r0,               # wall clock of the released run
+        "run_cpu_seconds": c_end - c_r0,           # its CPU time (robust to a busy machine)
+        "contacts_pp": int(st[K.S_NCONT_PP]),     # open contacts at the last step
+        "contacts_pw": int(st[K.S_NCONT_PW]),
     }
     particles = ({k: np.asarray(v) for k, v in parts.items()} if parts is not None else None)
     return Result(columns=columns, info=info, particles=particles)
