@@ -272,7 +272,10 @@ class YadeEngine(Engine):
     def render(self, scene: Scene, outdir: Path) -> Path:
         outdir = Path(outdir)
         outdir.mkdir(parents=True, exist_ok=True)
-        ctx, _ = context(scene)
+        return self._write(scene, outdir, context(scene)[0])
+
+    @staticmethod
+    def _write(scene: Scene, outdir: Path, ctx: dict) -> Path:
         dump_scene(scene, outdir / "scene.yaml")
         return write_rendered("yade", "script.py.j2", ctx, outdir / SCRIPT)
 
@@ -289,10 +292,9 @@ class YadeEngine(Engine):
         for name in (RAW, FINAL):
             (outdir / name).unlink(missing_ok=True)
         ctx, mappings = context(scene)
-        self.render(scene, outdir)
+        self._write(scene, outdir, ctx)
         p = ctx["plan"]
         cmd = [yade_executable(), "-n", "-x", "-j", str(int(threads)), SCRIPT]
-
         total = p.settle_steps + p.run_steps
 
         def on_line(line: str) -> None:
