@@ -51,7 +51,8 @@ from .contact import (
     tangential_history,
 )
 
-# --- mechanism categories for the power tallies (index into catF/catT/catFbox/plast/acc)
+# --- mechanism categories for the power tallies: catF/catT[body, category, xyz], catFbox,
+#     plast/pnow and acc[category]
 C_NDAMP_PP, C_NDAMP_PW = 0, 1     # normal dashpot
 C_TDAMP_PP, C_TDAMP_PW = 2, 3     # tangential dashpot
 C_TSPR_PP, C_TSPR_PW = 4, 5       # tangential spring (its work; slip and storage split later)
@@ -174,35 +175,35 @@ def build_cells(pos, x_lo, ly, cell, grid, cell_head, cell_fill, cell_items, pce
 @njit(cache=True, error_model="numpy", inline="always")
 def add_pair_category(catF, catT, cat, i, j, g1, g2, g3, en1, en2, en3, cri, crj, with_torque):
     """Book the tangential/normal force g (on i; -g on j) of one mechanism on both bodies."""
-    catF[cat, i, 0] += g1
-    catF[cat, i, 1] += g2
-    catF[cat, i, 2] += g3
-    catF[cat, j, 0] -= g1
-    catF[cat, j, 1] -= g2
-    catF[cat, j, 2] -= g3
+    catF[i, cat, 0] += g1
+    catF[i, cat, 1] += g2
+    catF[i, cat, 2] += g3
+    catF[j, cat, 0] -= g1
+    catF[j, cat, 1] -= g2
+    catF[j, cat, 2] -= g3
     if with_torque:
         q1, q2, q3 = cross(en1, en2, en3, g1, g2, g3)
-        catT[cat, i, 0] -= cri * q1
-        catT[cat, i, 1] -= cri * q2
-        catT[cat, i, 2] -= cri * q3
-        catT[cat, j, 0] -= crj * q1
-        catT[cat, j, 1] -= crj * q2
-        catT[cat, j, 2] -= crj * q3
+        catT[i, cat, 0] -= cri * q1
+        catT[i, cat, 1] -= cri * q2
+        catT[i, cat, 2] -= cri * q3
+        catT[j, cat, 0] -= crj * q1
+        catT[j, cat, 1] -= crj * q2
+        catT[j, cat, 2] -= crj * q3
 
 
 @njit(cache=True, error_model="numpy", inline="always")
 def add_wall_category(catF, catT, catFbox, cat, i, g1, g2, g3, en1, en2, en3, cr, with_torque):
     """Book the force g of one mechanism on particle i; the box gets the reaction -g (x only
     matters: the box moves along x)."""
-    catF[cat, i, 0] += g1
-    catF[cat, i, 1] += g2
-    catF[cat, i, 2] += g3
+    catF[i, cat, 0] += g1
+    catF[i, cat, 1] += g2
+    catF[i, cat, 2] += g3
     catFbox[cat] -= g1
     if with_torque:
         q1, q2, q3 = cross(en1, en2, en3, g1, g2, g3)
-        catT[cat, i, 0] -= cr * q1
-        catT[cat, i, 1] -= cr * q2
-        catT[cat, i, 2] -= cr * q3
+        catT[i, cat, 0] -= cr * q1
+        catT[i, cat, 1] -= cr * q2
+        catT[i, cat, 2] -= cr * q3
 
 
 _stable_module_identities(globals(), __name__)
@@ -352,12 +353,12 @@ def make_stepper(gravity: bool, friction: bool, rolling: bool, damper: bool, box
             tj1 -= rt1
             tj2 -= rt2
             tj3 -= rt3
-            catT[C_ROLL_PP, i, 0] += rt1
-            catT[C_ROLL_PP, i, 1] += rt2
-            catT[C_ROLL_PP, i, 2] += rt3
-            catT[C_ROLL_PP, j, 0] -= rt1
-            catT[C_ROLL_PP, j, 1] -= rt2
-            catT[C_ROLL_PP, j, 2] -= rt3
+            catT[i, C_ROLL_PP, 0] += rt1
+            catT[i, C_ROLL_PP, 1] += rt2
+            catT[i, C_ROLL_PP, 2] += rt3
+            catT[j, C_ROLL_PP, 0] -= rt1
+            catT[j, C_ROLL_PP, 1] -= rt2
+            catT[j, C_ROLL_PP, 2] -= rt3
         force[i, 0] += f1
         force[i, 1] += f2
         force[i, 2] += f3
@@ -442,9 +443,9 @@ def make_stepper(gravity: bool, friction: bool, rolling: bool, damper: bool, box
             t1 += rt1
             t2 += rt2
             t3 += rt3
-            catT[C_ROLL_PW, i, 0] += rt1
-            catT[C_ROLL_PW, i, 1] += rt2
-            catT[C_ROLL_PW, i, 2] += rt3
+            catT[i, C_ROLL_PW, 0] += rt1
+            catT[i, C_ROLL_PW, 1] += rt2
+            catT[i, C_ROLL_PW, 2] += rt3
         force[i, 0] += f1
         force[i, 1] += f2
         force[i, 2] += f3
@@ -472,21 +473,18 @@ def make_stepper(gravity: bool, friction: bool, rolling: bool, damper: bool, box
                 torque[i, d] = 0.0
         for c in range(NCAT):
             catFbox[c] = 0.0
+        # per-body mechanism accumulators (only those of effects that are on are used)
         for i in range(n):
             for d in range(3):
-                catF[C_NDAMP_PP, i, d] = 0.0
-                catF[C_NDAMP_PW, i, d] = 0.0
-        if FRICTION:
-            for c in (C_TDAMP_PP, C_TDAMP_PW, C_TSPR_PP, C_TSPR_PW):
-                for i in range(n):
-                    for d in range(3):
-                        catF[c, i, d] = 0.0
-                        catT[c, i, d] = 0.0
-        if ROLLING:
-            for c in (C_ROLL_PP, C_ROLL_PW):
-                for i in range(n):
-                    for d in range(3):
-                        catT[c, i, d] = 0.0
+                catF[i, C_NDAMP_PP, d] = 0.0
+                catF[i, C_NDAMP_PW, d] = 0.0
+                if FRICTION:
+                    for c in range(C_TDAMP_PP, C_TSPR_PW + 1):
+                        catF[i, c, d] = 0.0
+                        catT[i, c, d] = 0.0
+                if ROLLING:
+                    catT[i, C_ROLL_PP, d] = 0.0
+                    catT[i, C_ROLL_PW, d] = 0.0
         st[S_EN] = 0.0
         st[S_ET_PP] = 0.0
         st[S_ET_PW] = 0.0
@@ -593,25 +591,21 @@ def make_stepper(gravity: bool, friction: bool, rolling: bool, damper: bool, box
         V = box[B_V]
         for c in range(NCAT + 2):
             pw[c] = 0.0
-        for c in (C_NDAMP_PP, C_NDAMP_PW):
-            p = catFbox[c] * V
-            for i in range(n):
-                p += catF[c, i, 0] * vel[i, 0] + catF[c, i, 1] * vel[i, 1] + catF[c, i, 2] * vel[i, 2]
-            pw[c] = p
-        if FRICTION:
-            for c in (C_TDAMP_PP, C_TDAMP_PW, C_TSPR_PP, C_TSPR_PW):
-                p = catFbox[c] * V
-                for i in range(n):
-                    p += (catF[c, i, 0] * vel[i, 0] + catF[c, i, 1] * vel[i, 1] + catF[c, i, 2] * vel[i, 2]
-                          + catT[c, i, 0] * omega[i, 0] + catT[c, i, 1] * omega[i, 1]
-                          + catT[c, i, 2] * omega[i, 2])
-                pw[c] = p
-        if ROLLING:
-            for c in (C_ROLL_PP, C_ROLL_PW):
-                p = 0.0
-                for i in range(n):
-                    p += catT[c, i, 0] * omega[i, 0] + catT[c, i, 1] * omega[i, 1] + catT[c, i, 2] * omega[i, 2]
-                pw[c] = p
+        for c in range(NCAT):
+            pw[c] = catFbox[c] * V          # the box's share (zero for particle-particle)
+        # one pass over the bodies: power = F . v + T . omega per mechanism
+        for i in range(n):
+            v1, v2, v3 = vel[i, 0], vel[i, 1], vel[i, 2]
+            w1, w2, w3 = omega[i, 0], omega[i, 1], omega[i, 2]
+            for c in (C_NDAMP_PP, C_NDAMP_PW):
+                pw[c] += catF[i, c, 0] * v1 + catF[i, c, 1] * v2 + catF[i, c, 2] * v3
+            if FRICTION:
+                for c in range(C_TDAMP_PP, C_TSPR_PW + 1):
+                    pw[c] += (catF[i, c, 0] * v1 + catF[i, c, 1] * v2 + catF[i, c, 2] * v3
+                              + catT[i, c, 0] * w1 + catT[i, c, 1] * w2 + catT[i, c, 2] * w3)
+            if ROLLING:
+                for c in (C_ROLL_PP, C_ROLL_PW):
+                    pw[c] += catT[i, c, 0] * w1 + catT[i, c, 1] * w2 + catT[i, c, 2] * w3
         if DAMPER:
             if not hold:
                 pw[A_DAMPER] = -prm[P_C] * box[B_VH] * V

@@ -176,8 +176,8 @@ def test_absent_effects_have_no_columns_and_no_compiled_code():
         hc = np.zeros(2, dtype=np.int64)
         kern.pp_contact(0, 1, 1e-7, np.array([[0.0, 0, 0], [1e-3, 0, 0]]), z3, z3, z3.copy(),
                         z3.copy(), z1, z1 * 2e-3, z1 * 1e-11, z1 * 1e-11, np.zeros(K.NPRM), hp,
-                        hs, hc, hp.copy(), hs.copy(), hc.copy(), np.zeros((K.NCAT, 2, 3)),
-                        np.zeros((K.NCAT, 2, 3)), np.zeros(K.NACC), np.zeros(K.NST))
+                        hs, hc, hp.copy(), hs.copy(), hc.copy(), np.zeros((2, K.NCAT, 3)),
+                        np.zeros((2, K.NCAT, 3)), np.zeros(K.NACC), np.zeros(K.NST))
         ir[fr] = "".join(kern.pp_contact.inspect_llvm().values())
     for name in ("tangential_history", "mindlin_tangential_coefficients", "rolling_cdt"):
         assert name in ir[True]
