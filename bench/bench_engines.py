@@ -1,7 +1,7 @@
 """Side-by-side cost of the engines on the baseline scene (70 steel 4 mm spheres), in
 microseconds per time step of the run after release (no start-up, no settling).
 
-    .venv/bin/python bench/bench_engines.py [--settling 0.01] [--duration 0.02] [--repeat 2]
+    .venv/bin/python bench/bench_engines.py [--settling 0.05] [--duration 0.02] [--repeat 2]
                                             [--only NAME ...] [--mpi N]
 
 Rows (BENCHES, name -> callable(scene, workdir) -> (us per step, dt, steps)):
@@ -39,7 +39,7 @@ Result = tuple[float, float, int]  # us per step, dt (s), steps
 Bench = Callable[[Scene, Path], Result]
 
 
-def baseline_scene(settling: float = 0.01, duration: float = 0.02) -> Scene:
+def baseline_scene(settling: float = 0.05, duration: float = 0.02) -> Scene:
     """The baseline scene with a short settling stage and a short run after release."""
     return load_scene(BASELINE, {"numerics": {"settling_time": settling, "duration": duration}})
 
@@ -93,7 +93,7 @@ def measure(bench: Bench, scene: Scene, repeat: int) -> Result:
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--settling", type=float, default=0.01, help="settling time before the timed run, s")
+    ap.add_argument("--settling", type=float, default=0.05, help="settling time before the timed run, s")
     ap.add_argument("--duration", type=float, default=0.02, help="timed run after release, s")
     ap.add_argument("--repeat", type=int, default=2, help="runs per row; the fastest is kept")
     ap.add_argument("--only", nargs="+", help="run only these rows")
