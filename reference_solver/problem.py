@@ -11,7 +11,7 @@ box motion that is off is an error, never silently ignored.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import KW_ONLY, dataclass, field
 
 import numpy as np
 
@@ -42,6 +42,10 @@ class Problem:
     Per-particle arrays (N,): radius, density, youngs, poisson; (N,3): pos, vel, omega.
     ``restitution_pp/pw`` are the law's coefficient (as LIGGGHTS ``coefficientRestitution``);
     see :mod:`reference_solver.restitution` for the restitution a collision achieves.
+    The eleven fields up to ``restitution_pw`` may be given by position, the rest are
+    keyword-only; ``box_size``, ``dt``, ``duration`` and ``output_interval`` are required.
+    The run takes round(duration/dt) steps and writes a row every round(output_interval/dt)
+    steps (plus the last step), at t = step * dt.
     """
 
     radius: np.ndarray
@@ -55,12 +59,16 @@ class Problem:
     wall_poisson: float
     restitution_pp: float
     restitution_pw: float
+    _: KW_ONLY                      # everything below is keyword-only
+    box_size: tuple                 # (Lx, Ly, Lz), required
+    dt: float                       # required: no default time step
+    duration: float
+    output_interval: float
     friction_pp: float | None = None
     friction_pw: float | None = None
     rolling_pp: float | None = None
     rolling_pw: float | None = None
     gravity: float | None = None
-    box_size: tuple = (0.04, 0.02, 0.02)
     box_motion: str = "fixed"
     box_mass: float | None = None
     box_stiffness: float | None = None
@@ -70,9 +78,6 @@ class Problem:
     harmonic_amplitude: float | None = None
     harmonic_frequency: float | None = None
     settle_time: float | None = None
-    dt: float = 1e-7
-    duration: float = 1e-3
-    output_interval: float = 1e-4
     record_particles: bool = False
     # derived, filled by __post_init__
     n_particles: int = field(init=False)

@@ -188,8 +188,8 @@ def simulate(p: Problem, progress=None) -> Result:
             k += m
             done += m
             check_finite("settling")
+            check_escape("settling")
             report()
-        check_escape("end of settling")
         settle_max_ov = float(st[K.S_MAXOV])
 
     # ---------------------------------------------------------------- release
@@ -295,6 +295,7 @@ def simulate(p: Problem, progress=None) -> Result:
             k += m
             done += m
             check_finite("run")
+            check_escape("run")
             report()
         record()
     t_end = time.perf_counter()

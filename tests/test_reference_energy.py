@@ -197,15 +197,24 @@ def test_friction_kernel_after_frictionless_kernel_in_one_process():
 
 
 # ----------------------------------------------------------------------- instability
-def test_too_large_step_raises_instability():
-    """dt of the order of the contact time (~16 us here): the guard must stop the run with
-    a message that says when and what, rather than return garbage."""
-    n, box = 40, (0.04, 0.02, 0.02)
-    rng = np.random.default_rng(0)
-    p = steel_problem(n, box, vel=rng.normal(0, 1.0, (n, 3)), restitution_pp=1.0,
-                      restitution_pw=1.0, dt=1e-5, duration=0.05, output_interval=1e-3)
-    with pytest.raises(InstabilityError, match=r"t=.*(NaN|escape|energy growth)|(NaN|escape|energy growth).*t="):
+@pytest.mark.parametrize("v,what", [(30.0, "energy growth"), (100.0, "escape"), (None, "NaN")])
+def test_too_large_step_raises_instability(v, what):
+    """dt = 10 us against a ~16 us (or, at these speeds, much shorter) contact: each guard
+    stops the run with a message saying when and what, rather than return garbage.
+    A sphere shot at a wall at 30 m/s gains energy, at 100 m/s it jumps through the wall;
+    40 spheres at ~1 m/s blow up to NaN."""
+    if v is None:
+        rng = np.random.default_rng(0)
+        p = steel_problem(40, (0.04, 0.02, 0.02), vel=rng.normal(0, 1.0, (40, 3)),
+                          restitution_pp=1.0, restitution_pw=1.0, dt=1e-5, duration=0.05,
+                          output_interval=1e-3)
+    else:
+        p = steel_problem(1, (0.02, 0.02, 0.02), pos=np.array([[0.0, 0.0, 0.01]]),
+                          vel=np.array([[v, 0.0, 0.0]]), dt=1e-5, duration=1e-3,
+                          output_interval=1e-4)
+    with pytest.raises(InstabilityError, match=rf"{what}.* t=|{what} at t=") as err:
         simulate(p)
+    assert "dt=1e-05" in str(err.value) or what == "escape"
 
 
 def test_progress_callback():
