@@ -112,7 +112,8 @@ def test_harmonic_and_fixed_decks_have_no_ghost_box():
                                                "excitation": {"kind": "harmonic", "amplitude": 0.002,
                                                               "frequency": 20.0, "initial_displacement": None}},
                                  "effects": {"damper": False}})
-    assert "wiggle amplitude 0.002 0 0 period 0.05" in harmonic
+    assert "linear/variable v_box_v_mid v_zero v_zero" in harmonic
+    assert "cos(125.66370614359172*(step-0.5)*dt)" in harmonic
     assert "addforce" not in harmonic and "exclude type" not in harmonic
     fixed = deck("single_drop")
     assert "move/mesh" not in fixed and "addforce" not in fixed
@@ -250,3 +251,23 @@ def test_failed_run_quotes_the_error_and_leaves_no_trace(tmp_path):
     assert not (tmp_path / TABLE).exists() and not (tmp_path / SIDECAR).exists()
     with pytest.raises(FileNotFoundError):
         read_trace(tmp_path)
+
+
+@pytest.mark.engine
+@needs_liggghts
+def test_harmonic_forcing_moves_the_mesh_as_prescribed(tmp_path):
+    """A driven box: the mesh position LIGGGHTS reports follows X = A sin(2 pi f t) (to
+    round-off), the box does positive work on the fill, and the dissipation closed from it
+    does not decrease by more than 1 % of the work put in between rows."""
+    sc = scene("baseline", {"numerics": {"duration": 0.03, "settling_time": 0.02},
+                            "container": {"mass": None, "stiffness": None, "damper": None,
+                                          "excitation": {"kind": "harmonic", "amplitude": 0.004,
+                                                         "frequency": 20.0, "initial_displacement": None}},
+                            "effects": {"damper": False}})
+    tr = LiggghtsEngine().run(sc, tmp_path)
+    t = tr.table
+    assert np.max(np.abs(t.box_x - 0.004 * np.sin(2 * np.pi * 20.0 * t.t))) < 1e-11
+    work = t.e_input.to_numpy()
+    assert work[-1] > 0
+    assert np.min(np.diff(t.e_diss_total.to_numpy())) > -0.01 * work[-1]
+    assert "e_box_kin" not in t and "e_spring" not in t

@@ -138,7 +138,8 @@ def mappings(scene: Scene) -> dict:
                       "force -k X" + (" - C V" if fx.damper else "") + " + F_px via fix addforce; "
                       "mesh moved by fix move/mesh linear/variable with the ghost's velocity")
     elif scene.box_motion == "harmonic":
-        out["box"] = "prescribed: fix move/mesh wiggle, X(t) = A sin(2 pi f t) from the release"
+        out["box"] = ("prescribed: fix move/mesh linear/variable with V = A omega cos(omega t) at mid-step, "
+                      "so X(t) = A sin(2 pi f t) from the release (wiggle would lag one step)")
     return out
 
 
