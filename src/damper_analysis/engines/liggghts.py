@@ -143,7 +143,7 @@ def mappings(scene: Scene) -> dict:
     return out
 
 
-def _domain(scene: Scene, pk: Packing, margin: float) -> tuple[tuple[float, float], ...]:
+def _domain(scene: Scene, margin: float) -> tuple[tuple[float, float], ...]:
     """Simulation-domain bounds that hold the container over its whole excursion."""
     c, ex = scene.container, scene.container.excitation
     lx, ly, lz = c.inner_size
@@ -168,7 +168,7 @@ def write_data(path: Path, scene: Scene, pk: Packing, margin: float) -> Path:
     groups = scene.particles.groups
     ghost = types["ghost_type"]
     n = pk.n + (1 if ghost else 0)
-    bounds = _domain(scene, pk, margin)
+    bounds = _domain(scene, margin)
     lines = [f"LIGGGHTS data file for scene {scene.name} (damper_analysis), SI units", "",
              f"{n} atoms", f"{len(_type_materials(scene))} atom types", ""]
     for (lo, hi), ax in zip(bounds, "xyz"):
