@@ -125,7 +125,11 @@ def rolling_cdt(w1, w2, w3, en1, en2, en3, mur, fn_elastic, arm):
 
     r_torque = mur * (kn delta) * arm * w/|w| with its normal (torsion) part removed;
     the torque on i is -r_torque (on j +r_torque).  Particle-particle: w = omega_i - omega_j,
-    arm = reff; wall: w = omega_i, arm = r_i - delta/2 (LIGGGHTS' contact radius cr).
+    arm = reff; wall: w = omega_i, arm = r_i.  (The public source's wall branch multiplies by
+    the contact radius cri = r_i - delta/2, but LIGGGHTS 3.8.0 as installed here gives
+    exactly r_i: an elastic spin-down on a wall ends at d(omega) = -mur/(0.4 r_i) to 1e-9,
+    and the reference matches its final state to ~1e-12 with r_i, but only to ~1e-3 of the
+    spin with cri.)
     Note that LIGGGHTS uses the elastic normal force kn delta here, not the total Fn.
     Returns the torque on i.
     """

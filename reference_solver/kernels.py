@@ -438,8 +438,9 @@ def make_stepper(gravity: bool, friction: bool, rolling: bool, damper: bool, box
             acc[A_SLIP_PW] += slip
             st[S_ET_PW] += stored
         if ROLLING:
+            # arm r_i: what LIGGGHTS 3.8.0 does for walls (measured, see rolling_cdt)
             rt1, rt2, rt3 = rolling_cdt(omega[i, 0], omega[i, 1], omega[i, 2], en1, en2, en3,
-                                        prm[P_MUR_PW], fn_el, cr)
+                                        prm[P_MUR_PW], fn_el, ri)
             t1 += rt1
             t2 += rt2
             t3 += rt3

@@ -4,6 +4,8 @@ Steel 4 mm spheres (45Mn2, PAPER.md Table 1: E 2.04e11 Pa, nu 0.23, rho 7800 kg/
 against a steel floor or each other, box fixed, gravity off.
 """
 import math
+import shutil
+import subprocess
 
 import numpy as np
 import pytest
@@ -23,13 +25,19 @@ YEFF = 1.0 / (2.0 * (1.0 - NU ** 2) / E)
 
 
 def sphere_on_floor(vn, e, dt, vt=0.0, mu=None, duration=4e-5, record_every=None):
-    """One sphere 0.1 um above the floor, moving down at vn (and along x at vt)."""
+    """One sphere 0.1 um above the floor, moving down at vn (and along x at vt).
+
+    With friction, rolling resistance is switched on with a zero coefficient (exactly zero
+    torque): the run then shares its compiled kernel with the LIGGGHTS comparison below,
+    which saves a ~6 s compilation in a cold test session."""
+    rolling = 0.0 if mu is not None else None
     return Problem(
         radius=np.array([RADIUS]), density=np.array([RHO]), youngs=np.array([E]),
         poisson=np.array([NU]), pos=np.array([[0.0, 0.0, RADIUS + 1e-7]]),
         vel=np.array([[vt, 0.0, -vn]]), omega=np.zeros((1, 3)),
         wall_youngs=E, wall_poisson=NU, restitution_pp=e, restitution_pw=e,
-        friction_pp=mu, friction_pw=mu, box_size=(0.05, 0.01, 0.01),
+        friction_pp=mu, friction_pw=mu, rolling_pp=rolling, rolling_pw=rolling,
+        box_size=(0.05, 0.01, 0.01),
         dt=dt, duration=duration, output_interval=record_every or duration, record_particles=True)
 
 
@@ -194,3 +202,93 @@ def test_oblique_impact_low_restitution_exceeds_coulomb_impulse():
     assert en == pytest.approx(0.5, rel=5e-3)
     assert 1.12 < rvt < 1.22
     assert rw == pytest.approx(rvt, rel=2e-3)
+
+
+# ----------------------------------------------------------------------- against LIGGGHTS
+needs_liggghts = pytest.mark.skipif(shutil.which("liggghts") is None,
+                                    reason="liggghts is not installed")
+
+_DECK_HEAD = """atom_style granular
+atom_modify map array
+boundary f f f
+newton off
+communicate single vel yes
+units si
+region reg block -0.05 0.05 -0.05 0.05 -0.01 0.05 units box
+create_box 2 reg
+neighbor 0.001 bin
+neigh_modify delay 0
+hard_particles yes
+fix m1 all property/global youngsModulus peratomtype {E} {Ew}
+fix m2 all property/global poissonsRatio peratomtype {nu} {nuw}
+fix m3 all property/global coefficientRestitution peratomtypepair 2 {epp} {epw} {epw} {epw}
+fix m4 all property/global coefficientFriction peratomtypepair 2 {mupp} {mupw} {mupw} {mupw}
+fix m5 all property/global coefficientRollingFriction peratomtypepair 2 {mrpp} {mrpw} {mrpw} {mrpw}
+pair_style gran model hertz tangential history rolling_friction cdt
+pair_coeff * *
+timestep {dt}
+fix wall all wall/gran model hertz tangential history rolling_friction cdt primitive type 2 zplane 0.0
+"""
+
+
+def _run_liggghts(tmp_path, deck, natoms, nsteps):
+    vars_ = []
+    for a in range(1, natoms + 1):
+        for k, q in enumerate(("vx", "vy", "vz", "omegax", "omegay", "omegaz")):
+            vars_.append(f"variable q{a}{k} equal {q}[{a}]")
+    names = " ".join(f"v_q{a}{k}" for a in range(1, natoms + 1) for k in range(6))
+    deck += "\n".join(vars_) + f"\nthermo_style custom step {names}\n"
+    deck += f"thermo_modify format float %.12g\nthermo {nsteps}\nrun {nsteps}\n"
+    (tmp_path / "in.test").write_text(deck)
+    subprocess.run(["liggghts", "-in", "in.test", "-echo", "none", "-screen", "none",
+                    "-log", "log.test"], cwd=tmp_path, check=True, timeout=120)
+    lines = (tmp_path / "log.test").read_text().splitlines()
+    last = [ln for ln in lines if ln.strip().split(" ")[0].isdigit() and len(ln.split()) == 1 + 6 * natoms]
+    return np.array([float(x) for x in last[-1].split()[1:]]).reshape(natoms, 6)
+
+
+@pytest.mark.engine
+@needs_liggghts
+def test_same_final_state_as_liggghts_pair_and_wall(tmp_path):
+    """Two unequal spheres (radius, density) collide obliquely with spins, and a spinning
+    sphere hits the floor obliquely, with friction and CDT rolling resistance on, in LIGGGHTS
+    3.8 and in the reference solver (same dt = 2e-8 s, same start).  The final velocities and
+    spins agree to ~1e-10 relative (measured; LIGGGHTS prints 12 digits): the law, its lever
+    arms, signs and the integrator are the same, not just close.  Tolerance 1e-6 of each
+    body's speed scale, which a lever arm r - delta/2 instead of r in the wall rolling
+    torque already violates (~1e-4)."""
+    dt, nsteps = 2e-8, 5000
+    mat = dict(E=2.04e11, Ew=2.1e11, nu=0.23, nuw=0.3, epp=0.6, epw=0.5, mupp=0.3, mupw=0.4,
+               mrpp=0.05, mrpw=0.1, dt=dt)
+    bodies = [  # (pos, vel, omega, radius, density)
+        ((-0.0019, 0.0, 0.0112), (0.8, 0.1, 0.05), (30.0, -100.0, 50.0), 2e-3, 7800.0),
+        ((0.00152, 0.0, 0.012), (-0.2, 0.0, 0.0), (0.0, 0.0, -80.0), 1.5e-3, 7000.0),
+        ((0.02, 0.01, 0.0020001), (1.2, -0.4, -0.5), (10.0, 200.0, -30.0), 2e-3, 7800.0),
+    ]
+    deck = _DECK_HEAD.format(**mat)
+    for a, (x, v, w, r, rho) in enumerate(bodies, start=1):
+        deck += f"create_atoms 1 single {x[0]} {x[1]} {x[2]} units box\n"
+        deck += f"set atom {a} diameter {2 * r} density {rho}\n"
+        deck += (f"set atom {a} vx {v[0]} vy {v[1]} vz {v[2]} "
+                 f"omegax {w[0]} omegay {w[1]} omegaz {w[2]}\n")
+    deck += "fix integr all nve/sphere\n"
+    lig = _run_liggghts(tmp_path, deck, len(bodies), nsteps)
+
+    p = Problem(
+        radius=np.array([b[3] for b in bodies]), density=np.array([b[4] for b in bodies]),
+        youngs=np.full(3, mat["E"]), poisson=np.full(3, mat["nu"]),
+        pos=np.array([b[0] for b in bodies]), vel=np.array([b[1] for b in bodies]),
+        omega=np.array([b[2] for b in bodies]), wall_youngs=mat["Ew"], wall_poisson=mat["nuw"],
+        restitution_pp=mat["epp"], restitution_pw=mat["epw"], friction_pp=mat["mupp"],
+        friction_pw=mat["mupw"], rolling_pp=mat["mrpp"], rolling_pw=mat["mrpw"],
+        box_size=(0.1, 0.1, 0.06), dt=dt, duration=nsteps * dt, output_interval=nsteps * dt,
+        record_particles=True)
+    res = simulate(p)
+    ref = np.concatenate([res.particles["vel"][-1], res.particles["omega"][-1]], axis=1)
+    # every body did touch something (the pair each other, the third the floor)
+    assert np.all(np.abs(ref - np.array([b[1] + b[2] for b in bodies])).max(axis=1) > 1e-2)
+    for a, (_, v, w, r, _) in enumerate(bodies):
+        scale_v = np.linalg.norm(v)
+        scale_w = scale_v / r
+        np.testing.assert_allclose(ref[a, :3], lig[a, :3], rtol=0, atol=1e-6 * scale_v)
+        np.testing.assert_allclose(ref[a, 3:], lig[a, 3:], rtol=0, atol=1e-6 * scale_w)
