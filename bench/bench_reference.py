@@ -44,7 +44,7 @@ def run(n: int, steps: int, settle: float, dt: float):
     # grow when other processes compete for the cores
     us_step = 1e6 * info["run_cpu_seconds"] / info["steps"]
     return dict(n=n, steps=info["steps"], settle_steps=info["settle_steps"],
-                steps_per_s=info["steps"] / info["run_seconds"], us_step=us_step,
+                steps_per_s=info["steps"] / info["run_cpu_seconds"], us_step=us_step,
                 us_particle_step=us_step / n,
                 contacts=(info["contacts_pp"] + info["contacts_pw"]) / n,
                 heap_mb=peak / 2**20, rss_mb=resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
