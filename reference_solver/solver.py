@@ -12,6 +12,9 @@ from . import kernels as K
 from .problem import Problem
 
 
+MAX_INITIAL_OVERLAP = 0.05     # delta / r allowed at the start
+
+
 class InstabilityError(RuntimeError):
     """The run blew up: NaN/inf in the state, a particle outside the box, energy growth,
     or a contact count that only huge overlaps can produce."""
@@ -158,6 +161,13 @@ def simulate(p: Problem, progress=None) -> Result:
     t_c0 = time.perf_counter()
     box[K.B_X] = p.box_x0
     do_setup(p.settle_time is not None)
+    if st[K.S_MAXOV] > MAX_INITIAL_OVERLAP:
+        # a start with large overlaps releases their elastic energy as a blast; it is
+        # always a set-up mistake (e.g. positions made for a box at another X)
+        raise ValueError(
+            f"pos: the initial positions overlap by up to {st[K.S_MAXOV]:.3g} of a radius "
+            f"(particle-particle or particle-wall, box at X=box_x0={p.box_x0}); at most "
+            f"{MAX_INITIAL_OVERLAP} is allowed")
     do_steps(0, True)            # triggers compilation (or the disk-cache load) of run_steps
     compile_seconds = time.perf_counter() - t_c0
 

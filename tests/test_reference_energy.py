@@ -255,3 +255,12 @@ BAD_INPUTS = [
 def test_bad_problem_names_the_field(field, kw):
     with pytest.raises(ValueError, match=field):
         steel_problem(4, (0.02, 0.02, 0.02), **kw)
+
+
+@pytest.mark.parametrize("pos", [
+    [[0.0, 0.0, 0.01], [0.0035, 0.0, 0.01]],          # pair overlapping by 0.5 mm = 0.25 r
+    [[0.0, 0.0, 0.01], [0.0085, 0.0, 0.01]],          # second sphere 0.5 mm into the x+ wall
+])
+def test_large_initial_overlap_is_refused(pos):
+    with pytest.raises(ValueError, match="pos: the initial positions overlap"):
+        simulate(steel_problem(2, (0.02, 0.02, 0.02), pos=np.array(pos)))
