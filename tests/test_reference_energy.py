@@ -191,7 +191,9 @@ def test_friction_kernel_after_frictionless_kernel_in_one_process():
     kw = dict(pos=np.array([[0.0, 0.0, 2e-3 + 1e-7]]), vel=np.array([[1.0, 0.0, -0.3]]),
               duration=3e-5, output_interval=3e-5, record_particles=True, dt=5e-8)
     v0 = simulate(steel_problem(n, box, **kw)).particles["vel"][-1, 0, 0]
-    v1 = simulate(steel_problem(n, box, friction_pp=0.3, friction_pw=0.3, **kw)).particles["vel"][-1, 0, 0]
+    # (rolling on with a zero coefficient: shares the kernel the contact tests compile)
+    v1 = simulate(steel_problem(n, box, friction_pp=0.3, friction_pw=0.3, rolling_pp=0.0,
+                                rolling_pw=0.0, **kw)).particles["vel"][-1, 0, 0]
     assert v0 == 1.0
     assert v1 < 0.9
 
