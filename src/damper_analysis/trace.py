@@ -10,13 +10,16 @@ produce is absent, never filled with zeros):
     e_diss_damper                        cumulative box-damper dissipation
     e_diss_normal, e_diss_tangential     cumulative normal / tangential viscous dissipation
     e_diss_friction, e_diss_rolling      cumulative Coulomb-slip / rolling dissipation
+    e_diss_history                       tangential-spring work neither stored nor slipped:
+                                         LIGGGHTS' total-form spring F_t = -k_t(delta) s
+                                         with k_t changing under load (can be negative)
     e_diss_pp, e_diss_pw                 contact dissipation split particle-particle / -wall
     e_diss_total                         all dissipation, including the damper
     e_input                              cumulative work input of a prescribed motion
     max_overlap_ratio                    largest overlap / radius since the previous row
 
-Extensions to DESIGN.md's list: e_diss_friction and e_diss_rolling (YADE and the
-reference solver report Coulomb slip apart from tangential damping), e_diss_pp/e_diss_pw
+Extensions to DESIGN.md's list: e_diss_friction, e_diss_rolling and e_diss_history (YADE
+and the reference solver report Coulomb slip apart from tangential damping), e_diss_pp/e_diss_pw
 and max_overlap_ratio (stability). The sidecar `trace.json` holds engine, engine_version,
 scene name and hash, dt, steps, wall_seconds, warnings and the per-engine parameter
 mappings. Both files are written to temporary names and renamed only when complete, the
@@ -39,10 +42,11 @@ SIDECAR = "trace.json"
 COLUMNS = [
     "t", "box_x", "box_v", "e_box_kin", "e_spring", "e_part_kin", "e_part_rot", "e_part_pot",
     "e_contact", "e_diss_damper", "e_diss_normal", "e_diss_tangential", "e_diss_friction",
-    "e_diss_rolling", "e_diss_pp", "e_diss_pw", "e_diss_total", "e_input", "max_overlap_ratio",
+    "e_diss_rolling", "e_diss_history", "e_diss_pp", "e_diss_pw", "e_diss_total", "e_input", "max_overlap_ratio",
 ]
 STORED = ["e_box_kin", "e_spring", "e_part_kin", "e_part_rot", "e_part_pot", "e_contact"]
-MECHANISMS = ["e_diss_damper", "e_diss_normal", "e_diss_tangential", "e_diss_friction", "e_diss_rolling"]
+MECHANISMS = ["e_diss_damper", "e_diss_normal", "e_diss_tangential", "e_diss_friction", "e_diss_rolling",
+              "e_diss_history"]
 REQUIRED_META = ["engine", "engine_version", "scene", "scene_hash", "dt", "steps", "wall_seconds", "warnings"]
 
 

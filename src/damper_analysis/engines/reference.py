@@ -19,7 +19,7 @@ from .. import GRAVITY, __version__
 from ..packing import pack
 from ..scene import Scene, dump_scene
 from ..timestep import stable_derived
-from ..trace import COLUMNS, Trace, write_trace
+from ..trace import Trace, write_trace
 from .base import Engine, EngineError, Progress, clear_result, sidecar
 
 
@@ -89,7 +89,7 @@ class ReferenceEngine(Engine):
             log.write_text(f"reference solver stopped: {err}\n")
             raise EngineError(f"reference solver: {err}", log) from None
         seconds = time.perf_counter() - start
-        table = pd.DataFrame({k: v for k, v in r.columns.items() if k in COLUMNS})
+        table = pd.DataFrame(r.columns)  # Trace refuses a non-standard column
         info = {k: v for k, v in r.info.items() if isinstance(v, (int, float, str, bool))}
         log.write_text("".join(f"{k}: {v}\n" for k, v in info.items()))
         meta = sidecar(scene, engine=self.name, version=self.version(), dt=p.dt, steps=int(r.info["steps"]),
