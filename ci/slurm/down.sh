@@ -2,7 +2,7 @@
 # Tear down the single-node cluster of ci/slurm/up.sh: cancel its jobs, stop slurmd,
 # slurmctld and munged (only the processes whose pid files up.sh's daemons wrote), and
 # remove the config and state. Idempotent. --keep-config keeps /etc/slurm/slurm.conf and
-# the state (used by up.sh to restart after a config change). Packages stay installed.
+# the state and the queued jobs (used by up.sh to restart after a config change). Packages stay installed.
 set -euo pipefail
 [ "$(id -u)" -eq 0 ] || exec sudo -E bash "$0" "$@"
 STATE=${SLURM_CI_STATE:-/var/spool/damper-slurm}
@@ -29,7 +29,8 @@ if [ -f "$CONF" ] && ! grep -q "^$MARK" "$CONF"; then
   say "$CONF was not written by ci/slurm/up.sh; leaving this machine's Slurm alone"
   exit 0
 fi
-if [ -s "$STATE/slurmctld.pid" ] && command -v scancel >/dev/null; then
+# A restart for a new config keeps the queue (slurmctld saves it in $STATE/ctld).
+if [ "${1:-}" != "--keep-config" ] && [ -s "$STATE/slurmctld.pid" ] && command -v scancel >/dev/null; then
   scancel --full --quiet --user=root 2>/dev/null || true
 fi
 stop "$STATE/slurmd.pid"
