@@ -1,0 +1,269 @@
+"""The pipeline on a real Slurm cluster (project issue 7).
+
+`ci/slurm/up.sh` brings up a single-node Slurm 22.05 cluster on this machine (Debian's
+slurm-wlm and munge, slurmctld + slurmd on localhost, partition `debug`); these tests then
+submit real jobs to it:
+
+- a batch job running LIGGGHTS under `mpirun -np 2` inside its 2-task allocation;
+- `damper run -e liggghts` inside a Slurm job step (`srun`), as the slurm executor and
+  interactive users start it;
+- the tiny pipeline (.test/config, one study) through `profiles/slurm` (`--executor slurm`),
+  its LIGGGHTS cases on 2 MPI tasks, compared with the same configuration run locally.
+
+Needs root and Debian 12 (apt and daemons), so it runs only when CI_SLURM is set, and is
+skipped, saying why, when the cluster cannot start. The cluster is torn down afterwards
+unless it was already up. About 3-4 minutes on 2 cores.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import re
+import shutil
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+import yaml
+
+ROOT = Path(__file__).resolve().parents[1]
+UP, DOWN = ROOT / "ci" / "slurm" / "up.sh", ROOT / "ci" / "slurm" / "down.sh"
+SNAKEMAKE = str(Path(sys.executable).with_name("snakemake"))
+DAMPER = str(Path(sys.executable).with_name("damper"))
+
+pytestmark = pytest.mark.slurm
+
+# The same input, binaries and MPI decomposition give the same floating-point operations in
+# the same order, so a cluster run must reproduce the local one to the last digit; 1e-12
+# only absorbs the 17-digit text round trip. A real difference (another time step, another
+# number of ranks, another scene) shows at 1e-6 or far above.
+RTOL, ATOL = 1e-12, 1e-300
+# Sidecar/metric keys that measure the machine, not the physics.
+TIMING_KEYS = re.compile(r"wall|seconds|us_per_step|cpu|host|date|time_s$")
+
+
+def _env() -> dict:
+    env = dict(os.environ)
+    env.update(OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
+    return env
+
+
+def _run(cmd, *, timeout, cwd=None, check=True) -> subprocess.CompletedProcess:
+    proc = subprocess.run([str(c) for c in cmd], cwd=cwd, env=_env(), capture_output=True, text=True,
+                          timeout=timeout)
+    if check and proc.returncode != 0:
+        tail = "\n".join((proc.stdout + proc.stderr).splitlines()[-40:])
+        pytest.fail(f"{' '.join(map(str, cmd[:4]))} ... failed (exit {proc.returncode}):\n{tail}")
+    return proc
+
+
+def _cluster_answers() -> bool:
+    if shutil.which("scontrol") is None:
+        return False
+    return subprocess.run(["scontrol", "ping"], capture_output=True, timeout=30).returncode == 0
+
+
+@pytest.fixture(scope="module")
+def cluster():
+    """A running single-node cluster for this module; torn down if this fixture started it."""
+    if not os.environ.get("CI_SLURM"):
+        pytest.skip("CI_SLURM is not set: these tests install and start Slurm (root, Debian 12); "
+                    "set CI_SLURM=1 to run them")
+    was_up = _cluster_answers()
+    try:
+        proc = subprocess.run(["bash", str(UP)], capture_output=True, text=True, timeout=600)
+    except (OSError, subprocess.TimeoutExpired) as err:
+        pytest.skip(f"the Slurm cluster could not start: {err}")
+    if proc.returncode != 0:
+        tail = "\n".join((proc.stdout + proc.stderr).strip().splitlines()[-5:])
+        pytest.skip(f"the Slurm cluster could not start (ci/slurm/up.sh exit {proc.returncode}): {tail}")
+    yield
+    if not was_up:
+        subprocess.run(["bash", str(DOWN)], capture_output=True, timeout=120)
+
+
+# --- the cluster itself ------------------------------------------------------------------------
+
+DECK = """units si
+atom_style granular
+boundary f f f
+processors 2 1 1
+region box block 0 0.2 0 0.01 0 0.01 units box
+create_box 1 box
+"""
+
+
+def test_batch_job_runs_liggghts_on_two_mpi_ranks(cluster, tmp_path):
+    """sbatch a 2-task job whose script starts `mpirun -np 2 liggghts`: both ranks start,
+    inside the allocation Slurm made (2 tasks on the node)."""
+    (tmp_path / "in.grid").write_text(DECK)
+    script = tmp_path / "job.sh"
+    script.write_text("#!/bin/bash\n"
+                      'echo "tasks=$SLURM_NTASKS nodes=$SLURM_JOB_NUM_NODES"\n'
+                      "mpirun --allow-run-as-root -np 2 liggghts -in in.grid -log none\n")
+    _run(["sbatch", "--wait", "--ntasks=2", "--mem=500", "--time=5", "--output=job.out", script.name],
+         cwd=tmp_path, timeout=180)
+    out = (tmp_path / "job.out").read_text()
+    assert "tasks=2 nodes=1" in out
+    assert "2 by 1 by 1 MPI processor grid" in out, out
+
+
+def test_liggghts_runs_inside_a_job_step(cluster, tmp_path):
+    """`srun damper run -e liggghts`: a job step sets SLURM_STEP_ID, from which OpenMPI
+    concludes that `liggghts` was launched by srun as an MPI rank (and Debian's OpenMPI has
+    no Slurm PMI to join it); the adapter must start LIGGGHTS as on a workstation. The run
+    must finish with a trace whose drop conserves energy to the adapter's own tolerance."""
+    scene = ROOT / "config" / "scenes" / "single_drop.yaml"
+    out = tmp_path / "drop"
+    _run(["srun", "-n1", "--mem=1000", "--time=5", DAMPER, "run", scene, "-e", "liggghts", "-o", out, "-q",
+          "--set", "numerics.duration=0.02"], timeout=300)
+    meta = json.loads((out / "trace.json").read_text())
+    assert meta["engine"] == "liggghts" and meta["steps"] > 0
+    assert len(pd.read_csv(out / "trace.csv")) >= 2
+
+
+# --- the pipeline through profiles/slurm versus locally ---------------------------------------
+
+def _tiny_config(workdir: Path, *, liggghts_mpi: int) -> Path:
+    """The CI tiny config (.test/config/config.yaml), cut to what a cluster check needs:
+    the `number` study (2 cases), seed 1, reference + LIGGGHTS (on `liggghts_mpi` ranks),
+    no calibration or verification stage (they add runs, not cluster features)."""
+    config = yaml.safe_load((ROOT / ".test" / "config" / "config.yaml").read_text())
+    studies = yaml.safe_load((ROOT / ".test" / "config" / "studies" / "tiny.yaml").read_text())
+    studies["base"] = str(ROOT / "config" / "scenes" / "baseline.yaml")
+    studies["studies"] = {"number": studies["studies"]["number"]}
+    (workdir / "config").mkdir(parents=True)
+    study_file = workdir / "config" / "tiny_number.yaml"
+    study_file.write_text(yaml.safe_dump(studies, sort_keys=False))
+    config.update(studies=[str(study_file)], engines=["reference", "liggghts"], seeds=[1],
+                  skip_unavailable_engines=False, engine_options={"liggghts": {"mpi": liggghts_mpi}})
+    config["calibration"]["enabled"] = False
+    config["verification"]["enabled"] = False
+    path = workdir / "config" / "config.yaml"
+    path.write_text(yaml.safe_dump(config, sort_keys=False))
+    return path
+
+
+# Pending reasons that no amount of waiting resolves: the job asks for more than the
+# partition or the node has (CPUs, memory, time).
+HOPELESS = ("PartitionConfig", "PartitionTimeLimit", "PartitionNodeLimit", "BadConstraints",
+            "ReqNodeNotAvail")
+
+
+def _snakemake(workdir: Path, *profile_args: str, timeout: float) -> None:
+    """Run the pipeline in workdir; fail early, naming the jobs, if slurm can never start one
+    of them (the executor would wait for it until the timeout)."""
+    cmd = [SNAKEMAKE, "--snakefile", ROOT / "Snakefile", "--directory", workdir, *profile_args]
+    log = workdir / "snakemake.out"
+    deadline = time.monotonic() + timeout
+    with open(log, "w") as out:
+        proc = subprocess.Popen([str(c) for c in cmd], cwd=ROOT, env=_env(), stdout=out, stderr=subprocess.STDOUT)
+        try:
+            while True:
+                try:
+                    proc.wait(timeout=5)
+                    break
+                except subprocess.TimeoutExpired:
+                    pass
+                stuck = _hopeless_jobs(workdir)
+                if stuck or time.monotonic() > deadline:
+                    proc.terminate()  # the executor cancels its slurm jobs on SIGTERM
+                    proc.wait(timeout=60)
+                    if stuck:
+                        pytest.fail(f"slurm can never start these jobs (they ask for more than the cluster has): {stuck}")
+                    pytest.fail(f"the pipeline took longer than {timeout} s; its output: {log}")
+        finally:
+            if proc.poll() is None:
+                proc.kill()
+    if proc.returncode != 0:
+        tail = "\n".join(log.read_text().splitlines()[-60:])
+        pytest.fail(f"snakemake in {workdir} failed (exit {proc.returncode}):\n{tail}")
+
+
+def _hopeless_jobs(workdir: Path) -> list[str]:
+    """Pending jobs submitted from workdir whose reason is in HOPELESS, as 'id (reason)'."""
+    out = subprocess.run(["squeue", "-h", "-t", "PD", "-o", "%i|%r|%Z"], capture_output=True, text=True).stdout
+    rows = [line.split("|") for line in out.splitlines() if line.count("|") == 2]
+    return [f"{i} ({r})" for i, r, wd in rows if r in HOPELESS and Path(wd) == workdir]
+
+
+def _numbers(obj, prefix=""):
+    """Every number in a JSON document, by dotted path, timing entries left out."""
+    if isinstance(obj, dict):
+        for k, v in obj.items():
+            if not TIMING_KEYS.search(str(k)):
+                yield from _numbers(v, f"{prefix}{k}.")
+    elif isinstance(obj, list):
+        for i, v in enumerate(obj):
+            yield from _numbers(v, f"{prefix}{i}.")
+    elif isinstance(obj, (int, float)) and not isinstance(obj, bool):
+        yield prefix.rstrip("."), float(obj)
+
+
+def _slurm_job_ids(workdir: Path, rule_dir: str) -> list[str]:
+    """Slurm job ids of a rule's jobs, from the executor's per-job logs (kept on request)."""
+    logs = workdir / ".snakemake" / "slurm_logs" / rule_dir
+    return sorted(p.stem for p in logs.glob("*/*.log")) + sorted(p.stem for p in logs.glob("*.log"))
+
+
+def test_tiny_pipeline_on_slurm_equals_the_local_run(cluster, tmp_path):
+    mpi = 2
+    on_slurm, local = tmp_path / "slurm", tmp_path / "local"
+    _tiny_config(on_slurm, liggghts_mpi=mpi)
+    _tiny_config(local, liggghts_mpi=mpi)
+
+    # The cluster run: profiles/slurm as a user would run it, plus what this CI cluster
+    # needs: no accounting database, so job states come from squeue (the plugin's default
+    # is sacct); a short first poll. `--workflow-profile none`: profiles/default is the
+    # local profile and would otherwise be layered over profiles/slurm.
+    _snakemake(on_slurm, "--profile", str(ROOT / "profiles" / "slurm"), "--workflow-profile", "none",
+               "--slurm-status-command", "squeue", "--slurm-init-seconds-before-status-checks", "5",
+               "--slurm-keep-successful-logs", timeout=420)
+
+    # Every LIGGGHTS case was a 2-task Slurm job, and LIGGGHTS ran on 2 ranks in it.
+    ligs = sorted(on_slurm.glob("results/runs/*/*/liggghts/seed*"))
+    assert ligs, "no LIGGGHTS run in the cluster results"
+    for run in ligs:
+        assert "2 by 1 by 1 MPI processor grid" in (run / "liggghts.log").read_text(), run
+        assert json.loads((run / "trace.json").read_text())["mpi"] == mpi
+    job_ids = _slurm_job_ids(on_slurm, "rule_run_case")
+    assert len(job_ids) == len(list(on_slurm.glob("results/runs/*/*/*/seed*"))), job_ids
+    tasks = {}
+    for jid in job_ids:
+        # finished jobs stay known to slurmctld for MinJobAge = 300 s (ci/slurm/slurm.conf.in)
+        info = subprocess.run(["scontrol", "show", "job", jid], capture_output=True, text=True).stdout
+        m = re.search(r"NumTasks=(\d+).*?Comment=(\S+)", info, re.S)
+        if m:
+            tasks[m.group(2)] = int(m.group(1))
+    lig_tasks = [n for comment, n in tasks.items() if "liggghts" in comment]
+    assert lig_tasks and all(n == mpi for n in lig_tasks), tasks
+
+    # The same configuration locally (profiles/default, 2 cores).
+    _snakemake(local, "--profile", str(ROOT / "profiles" / "default"), "--cores", "2", timeout=300)
+
+    runs = sorted(p.relative_to(local) for p in local.glob("results/runs/*/*/*/seed*"))
+    assert len(runs) == 4  # 2 cases x 2 engines x 1 seed
+    for run in runs:
+        a = pd.read_csv(on_slurm / run / "trace.csv")
+        b = pd.read_csv(local / run / "trace.csv")
+        assert list(a.columns) == list(b.columns) and len(a) == len(b), run
+        np.testing.assert_allclose(a.to_numpy(), b.to_numpy(), rtol=RTOL, atol=ATOL, err_msg=str(run))
+        ma = dict(_numbers(json.loads((on_slurm / run / "metrics.json").read_text())))
+        mb = dict(_numbers(json.loads((local / run / "metrics.json").read_text())))
+        assert ma.keys() == mb.keys(), run
+        for key in ma:
+            assert math.isclose(ma[key], mb[key], rel_tol=RTOL, abs_tol=ATOL) or (
+                math.isnan(ma[key]) and math.isnan(mb[key])), f"{run}: {key} {ma[key]} != {mb[key]}"
+    # and the study's table of runs (decay times, dissipation by mechanism) is the same
+    key = ["study", "case", "engine", "seed"]
+    sa = pd.read_csv(on_slurm / "results" / "summary" / "runs.csv").sort_values(key, ignore_index=True)
+    sb = pd.read_csv(local / "results" / "summary" / "runs.csv").sort_values(key, ignore_index=True)
+    assert sa[key].equals(sb[key])
+    physics = [c for c in sa.select_dtypes("number").columns if not TIMING_KEYS.search(c)]
+    np.testing.assert_allclose(sa[physics].to_numpy(float), sb[physics].to_numpy(float), rtol=RTOL, atol=ATOL)
