@@ -22,6 +22,7 @@ import math
 import os
 import re
 import shutil
+import signal
 import subprocess
 import sys
 import time
@@ -173,9 +174,14 @@ def _snakemake(workdir: Path, *profile_args: str, timeout: float) -> None:
                     pass
                 stuck = _hopeless_jobs(workdir)
                 if stuck or time.monotonic() > deadline:
-                    proc.terminate()  # the executor cancels its slurm jobs on SIGTERM
-                    proc.wait(timeout=60)
+                    # SIGINT: Snakemake cancels its slurm jobs (SIGTERM would wait for them)
+                    proc.send_signal(signal.SIGINT)
+                    try:
+                        proc.wait(timeout=30)
+                    except subprocess.TimeoutExpired:
+                        pass
                     if stuck:
+                        subprocess.run(["scancel", *[j.split()[0] for j in stuck]], capture_output=True)
                         pytest.fail(f"slurm can never start these jobs (they ask for more than the cluster has): {stuck}")
                     pytest.fail(f"the pipeline took longer than {timeout} s; its output: {log}")
         finally:
