@@ -162,6 +162,11 @@ def mpi_tasks(wildcards):
     return int(opts.get("mpi") or 1)
 
 
+def cpus_per_task(wildcards):
+    """Slurm's cpus per task: one per MPI rank, else the job's threads."""
+    return 1 if mpi_tasks(wildcards) > 1 else engine_threads(wildcards)
+
+
 def mpi_launcher(wildcards):
     """The slurm executor's `mpi` resource: set only for a multi-rank LIGGGHTS run (the
     adapter itself starts `mpirun -np N`, which takes the tasks slurm allocated)."""

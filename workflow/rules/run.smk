@@ -23,6 +23,7 @@ rule run_case:
     threads: engine_threads
     resources:
         tasks=mpi_tasks,
+        cpus_per_task=cpus_per_task,
         mpi=mpi_launcher,
     conda:
         "../envs/damper.yaml"

@@ -21,6 +21,7 @@ rule run_verification:
     threads: engine_threads
     resources:
         tasks=mpi_tasks,
+        cpus_per_task=cpus_per_task,
         mpi=mpi_launcher,
     conda:
         "../envs/damper.yaml"
