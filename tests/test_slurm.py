@@ -212,10 +212,17 @@ def _numbers(obj, prefix=""):
         yield prefix.rstrip("."), float(obj)
 
 
-def _slurm_job_ids(workdir: Path, rule_dir: str) -> list[str]:
-    """Slurm job ids of a rule's jobs, from the executor's per-job logs (kept on request)."""
-    logs = workdir / ".snakemake" / "slurm_logs" / rule_dir
-    return sorted(p.stem for p in logs.glob("*/*.log")) + sorted(p.stem for p in logs.glob("*.log"))
+def _slurm_jobs(workdir: Path) -> dict[str, int]:
+    """{comment: tasks} of the slurm jobs this run submitted, from the executor's per-job
+    logs (kept on request) and slurmctld, which remembers finished jobs for MinJobAge =
+    300 s (ci/slurm/slurm.conf.in); the comment names the rule (or group) and wildcards."""
+    jobs = {}
+    for log in (workdir / ".snakemake" / "slurm_logs").rglob("*.log"):
+        info = subprocess.run(["scontrol", "show", "job", log.stem], capture_output=True, text=True).stdout
+        m = re.search(r"NumTasks=(\d+).*?Comment=(\S+)", info, re.S)
+        if m:
+            jobs[m.group(2)] = int(m.group(1))
+    return jobs
 
 
 def test_tiny_pipeline_on_slurm_equals_the_local_run(cluster, tmp_path):
@@ -238,17 +245,9 @@ def test_tiny_pipeline_on_slurm_equals_the_local_run(cluster, tmp_path):
     for run in ligs:
         assert "2 by 1 by 1 MPI processor grid" in (run / "liggghts.log").read_text(), run
         assert json.loads((run / "trace.json").read_text())["mpi"] == mpi
-    job_ids = _slurm_job_ids(on_slurm, "rule_run_case")
-    assert len(job_ids) == len(list(on_slurm.glob("results/runs/*/*/*/seed*"))), job_ids
-    tasks = {}
-    for jid in job_ids:
-        # finished jobs stay known to slurmctld for MinJobAge = 300 s (ci/slurm/slurm.conf.in)
-        info = subprocess.run(["scontrol", "show", "job", jid], capture_output=True, text=True).stdout
-        m = re.search(r"NumTasks=(\d+).*?Comment=(\S+)", info, re.S)
-        if m:
-            tasks[m.group(2)] = int(m.group(1))
-    lig_tasks = [n for comment, n in tasks.items() if "liggghts" in comment]
-    assert lig_tasks and all(n == mpi for n in lig_tasks), tasks
+    jobs = _slurm_jobs(on_slurm)
+    lig_tasks = [n for comment, n in jobs.items() if comment.startswith("rule_run_case") and "liggghts" in comment]
+    assert len(lig_tasks) == len(ligs) and all(n == mpi for n in lig_tasks), jobs
 
     # The same configuration locally (profiles/default, 2 cores).
     _snakemake(local, "--profile", str(ROOT / "profiles" / "default"), "--cores", "2", timeout=300)
