@@ -43,10 +43,11 @@ calibration:
   enabled: true
   engine: reference
   parameter: container.damper      # N s/m, the box damper C (stand-in for rail friction)
-  bracket: [0.0, 0.6]              # C = 0.6 N s/m is a damping ratio of 4.7 % on the box alone
+  bracket: [0.0, 1.0]              # C = 1 N s/m: damping ratio 7.9 %, the box alone decays in 0.6 s
   seeds: [1, 2]                    # the fit matches the mean over these packing seeds
   tolerance: 0.03                  # stop when |decay time - target| < 3 % of the target
-  max_evaluations: 10
+  max_evaluations: 8
+  duration_factor: 1.6             # a trial runs at most 1.6 x the target (slower = not decayed)
 
 # Engine agreement with the reference, judged against the seed spread: an engine agrees
 # on a case when |mean - reference mean| <= z * standard error of that difference

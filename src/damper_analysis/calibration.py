@@ -109,12 +109,25 @@ def evaluate_case(base: Path, overrides: dict, parameter: str, value: float, see
     return Evaluation(float(value), times, mean)
 
 
+def capped_duration(base: str | Path, overrides: dict, longest: float) -> dict:
+    """The overrides with the run cut at `longest` seconds if the case runs longer. A run
+    that has not decayed by then counts as slower than the target (T = +inf), which is all
+    the bracketing needs; a run that decays is identical to the full-length one up to its
+    decay time (same step, same start), so its decay time is the same."""
+    from .scene import load_scene
+
+    duration = load_scene(base, overrides).numerics.duration
+    return compose(overrides, {"numerics.duration": longest}) if longest < duration else overrides
+
+
 def calibrate(base: str | Path, overrides: dict, *, case: str, parameter: str, bracket: tuple[float, float],
               seeds: list[int], target: float, tolerance: float, max_evaluations: int, engine: str,
-              workdir: str | Path, threshold: float | None = None, log=print) -> dict:
+              workdir: str | Path, threshold: float | None = None, duration_factor: float | None = None,
+              log=print) -> dict:
     """Fit `parameter` on one case; returns the calibration record (see write_calibration)."""
     workdir = Path(workdir)
     workdir.mkdir(parents=True, exist_ok=True)
+    overrides = capped_duration(base, overrides, duration_factor * target) if duration_factor else overrides
     count = iter(range(10_000))
 
     def f(p: float) -> Evaluation:
@@ -137,6 +150,7 @@ def calibrate(base: str | Path, overrides: dict, *, case: str, parameter: str, b
         "bracket": list(bracket),
         "tolerance": tolerance,
         "threshold": threshold,
+        "duration_factor": duration_factor,
         "evaluations": [asdict(ev) for ev in res.history],
         "note": ("fitted: the other cases of the study are predictions" if res.converged else
                  "NOT converged: the fit case does not match the target within the tolerance"),

@@ -19,6 +19,7 @@ rule calibrate:
         seeds=CAL.get("seeds"),
         tolerance=CAL.get("tolerance"),
         max_evaluations=CAL.get("max_evaluations"),
+        duration_factor=CAL.get("duration_factor"),
         engine=CAL.get("engine"),
         threshold=config["metrics"]["threshold"],
         workdir=lambda w, output: os.path.splitext(output[0])[0],

@@ -78,6 +78,10 @@ properties:
         minItems: 1
       tolerance: {type: number, exclusiveMinimum: 0}
       max_evaluations: {type: integer, minimum: 2}
+      duration_factor:
+        type: [number, "null"]
+        minimum: 1
+        description: calibration runs last at most this x the target decay time (null = the case's duration)
     required: [enabled]
     if: {properties: {enabled: {const: true}}}
     then: {required: [enabled, engine, parameter, bracket, seeds, tolerance, max_evaluations]}

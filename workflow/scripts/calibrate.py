@@ -9,7 +9,8 @@ sm = snakemake  # noqa: F821
 p = sm.params
 record = calibrate(sm.input.base, p.overrides, case=p.case, parameter=p.parameter, bracket=tuple(p.bracket),
                    seeds=list(p.seeds), target=p.target, tolerance=p.tolerance, max_evaluations=p.max_evaluations,
-                   engine=p.engine, workdir=p.workdir, threshold=p.threshold)
+                   engine=p.engine, workdir=p.workdir, threshold=p.threshold,
+                   duration_factor=p.duration_factor)
 record["study"] = sm.wildcards.study
 write_calibration(sm.output[0], record)
 print(f"{sm.wildcards.study}: {record['parameter']} = {record['value']:.6g}, decay time "
