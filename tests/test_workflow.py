@@ -163,7 +163,8 @@ def _targets(cases) -> list[str]:
 
 def test_failing_case_names_its_log_and_leaves_no_result(tmp_path):
     # An unstable step the scene explicitly allows: it passes validation and blows up in
-    # the engine at run time (the reference solver detects NaN/inf and raises).
+    # the engine at run time (the reference solver detects the blow-up: NaN/inf, an escape
+    # or energy growth, whichever comes first, and raises).
     boom = {"numerics.allow_unstable_timestep": True, "numerics.timestep": 2e-4, "numerics.timestep_fraction": None}
     cfg = _mini(tmp_path, {"ok": {}, "boom": boom})
     out = snakemake(tmp_path, *_targets(["ok", "boom"]), configfile=cfg)
@@ -172,7 +173,7 @@ def test_failing_case_names_its_log_and_leaves_no_result(tmp_path):
     log = "results/runs/mini/boom/reference/seed1/run.log"
     assert log in text
     run = tmp_path / "results" / "runs" / "mini" / "boom" / "reference" / "seed1"
-    assert "NaN/inf" in (run / "run.log").read_text()
+    assert re.search(r"NaN/inf|escape|energy", (run / "run.log").read_text())
     assert (run / "reference.log").is_file()  # the engine's own log is kept beside it
     for name in ("trace.csv", "trace.json", "metrics.json"):
         assert not (run / name).exists(), name
