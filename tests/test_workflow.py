@@ -206,3 +206,62 @@ def test_changing_one_case_reruns_only_that_case(tmp_path):
     study_file.write_text(study_file.read_text() + "# a comment\n")
     touched = snakemake(tmp_path, "-n", *_targets(["a", "b"]), configfile=cfg)
     assert planned_jobs(touched.stdout, "run_case") == [], touched.stdout[-2000:]
+
+
+# --- the pipeline's own small functions (no engine involved) --------------------------------
+
+def test_override_layers_keep_removals_and_later_layers_win():
+    from damper_analysis.scene import load_scene
+    from damper_analysis.studies import compose
+
+    layers = compose({"numerics.timestep_fraction": 0.2},
+                     {"numerics.timestep_fraction": None, "numerics.timestep": 1e-7}, {"particles.seed": 4})
+    assert layers == {"numerics": {"timestep_fraction": None, "timestep": 1e-7}, "particles": {"seed": 4}}
+    scene = load_scene(BASELINE, layers)  # the base's timestep_fraction is removed, not doubled
+    assert scene.numerics.timestep == 1e-7 and scene.numerics.timestep_fraction is None
+
+
+def test_agreement_is_judged_against_the_standard_error_of_the_seed_means():
+    from damper_analysis.crosscheck import agreement
+
+    cases = pd.DataFrame([
+        # reference: mean 1.0, s 0.1 over 4 seeds; engine A 1.08 (within 2 SE = 0.141), B 1.2 (outside)
+        {"study": "s", "case": "c", "engine": "reference", "decay_time_mean": 1.0, "decay_time_std": 0.1, "n_decayed": 4, "n_seeds": 4},
+        {"study": "s", "case": "c", "engine": "A", "decay_time_mean": 1.08, "decay_time_std": 0.1, "n_decayed": 4, "n_seeds": 4},
+        {"study": "s", "case": "c", "engine": "B", "decay_time_mean": 1.2, "decay_time_std": 0.1, "n_decayed": 4, "n_seeds": 4},
+        # one seed on C: its spread is taken as the reference's, SE = sqrt(0.01/1 + 0.01/4)
+        {"study": "s", "case": "c", "engine": "C", "decay_time_mean": 1.2, "decay_time_std": math.nan, "n_decayed": 1, "n_seeds": 1},
+    ])
+    a = agreement(cases, "reference", z=2.0, floor=0.02).set_index("engine")
+    assert a.loc["A", "tolerance"] == pytest.approx(2 * math.sqrt(0.01 / 4 + 0.01 / 4))
+    assert a.loc["A", "agrees_with_reference"] and not a.loc["B", "agrees_with_reference"]
+    assert a.loc["C", "tolerance"] == pytest.approx(2 * math.sqrt(0.01 + 0.01 / 4))
+    assert a.loc["C", "agrees_with_reference"]  # 0.2 < 0.224
+    assert a.loc["reference", "difference"] == 0.0
+
+
+def test_trend_and_kendall_tau():
+    from damper_analysis.crosscheck import kendall_tau
+
+    assert kendall_tau(["a", "b", "c"], ["a", "b", "c"]) == 1.0
+    assert kendall_tau(["a", "b", "c"], ["c", "b", "a"]) == -1.0
+    assert kendall_tau(["a", "c", "b"], ["a", "b", "c"]) == pytest.approx(1 / 3)
+
+
+def test_bracketing_search_finds_the_damper_of_a_viscous_decay():
+    """T(C) = ln(1/0.05) 2M/C is the decay time of a viscously damped box (envelope
+    exp(-C t / 2M)); the search must land on C = 2M ln 20 / T* within the tolerance, and
+    treat a run that never decays (C = 0) as slower than any target."""
+    from damper_analysis.calibration import Evaluation, bracketing_search
+
+    M, target = 0.1, 0.7
+
+    def f(c):
+        t = math.inf if c == 0 else math.log(20) * 2 * M / c
+        return Evaluation(c, [t], t)
+
+    res = bracketing_search(f, 0.0, 1.0, target, tolerance=0.01, max_evaluations=12)
+    assert res.bracketed and res.converged
+    assert res.value == pytest.approx(2 * M * math.log(20) / target, rel=0.01)
+    miss = bracketing_search(f, 0.9, 1.0, target, tolerance=0.01, max_evaluations=12)
+    assert not miss.bracketed and not miss.converged and miss.value == 0.9
