@@ -51,7 +51,7 @@ from ..stl import write_box_stl
 from ..timestep import pair, stable_derived
 from ..trace import Trace, write_trace
 from .base import Engine, EngineError, Progress, clear_result, sidecar
-from .process import run_logged
+from .process import engine_environment, run_logged
 
 DECK = "in.liggghts"
 DATA = "particles.data"
@@ -506,7 +506,8 @@ def liggghts_version() -> str:
     if exe is None:
         return "not installed"
     try:
-        out = subprocess.run([exe, "-h"], capture_output=True, text=True, timeout=30).stdout
+        out = subprocess.run([exe, "-h"], capture_output=True, text=True, timeout=30,
+                             env=engine_environment()).stdout
     except (OSError, subprocess.SubprocessError):
         return "unknown"
     m = re.search(r"LIGGGHTS \(Version ([^,)]+)", out)

@@ -2,12 +2,20 @@
 
 from __future__ import annotations
 
+import os
 import subprocess
 import time
 from collections.abc import Callable, Sequence
 from pathlib import Path
 
 from .base import EngineError
+
+
+def engine_environment() -> dict[str, str]:
+    """This process's environment without SLURM_* variables. Inside a Slurm job step,
+    OpenMPI sees SLURM_STEP_ID, takes a plain `liggghts` (or a `mpirun` it starts) for an
+    srun-launched rank and aborts in MPI_Init; the engine must start as on a workstation."""
+    return {k: v for k, v in os.environ.items() if not k.startswith("SLURM_")}
 
 
 def last_error_line(log: Path, markers: Sequence[str]) -> str | None:
@@ -33,7 +41,8 @@ def run_logged(cmd: Sequence[str], *, cwd: Path, log: Path, markers: Sequence[st
         try:
             # errors="replace": a crashing engine can print bytes that are not UTF-8
             proc = subprocess.Popen(list(cmd), cwd=cwd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-                                    text=True, errors="replace", env=env, bufsize=1)
+                                    text=True, errors="replace",
+                                    env=engine_environment() if env is None else env, bufsize=1)
         except OSError as err:
             raise EngineError(f"cannot start {cmd[0]}: {err.strerror}", log) from None
         assert proc.stdout is not None
