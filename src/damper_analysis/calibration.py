@@ -136,6 +136,8 @@ def calibrate(base: str | Path, overrides: dict, *, case: str, parameter: str, b
         return ev
 
     res = bracketing_search(f, bracket[0], bracket[1], target, tolerance, max_evaluations)
+    best = next(ev for ev in res.history if ev.value == res.value)
+    se = standard_error(best.decay_times)
     return {
         "parameter": parameter,
         "value": res.value,
@@ -143,8 +145,12 @@ def calibrate(base: str | Path, overrides: dict, *, case: str, parameter: str, b
         "target_decay_time": target,
         "achieved_decay_time": res.achieved,
         "relative_error": (res.achieved - target) / target if math.isfinite(res.achieved) else math.inf,
+        "achieved_standard_error": se,
         "bracketed": res.bracketed,
         "converged": res.converged,
+        # The fit cannot be sharper than the seed noise of its own mean: a miss smaller
+        # than two standard errors is a match as far as these seeds can tell.
+        "within_seed_noise": bool(math.isfinite(res.achieved) and abs(res.achieved - target) <= 2 * se),
         "engine": engine,
         "seeds": list(seeds),
         "bracket": list(bracket),
@@ -153,8 +159,19 @@ def calibrate(base: str | Path, overrides: dict, *, case: str, parameter: str, b
         "duration_factor": duration_factor,
         "evaluations": [asdict(ev) for ev in res.history],
         "note": ("fitted: the other cases of the study are predictions" if res.converged else
-                 "NOT converged: the fit case does not match the target within the tolerance"),
+                 "NOT converged: the fit case misses the target by more than the tolerance"
+                 + (" (but by less than 2 standard errors of its seed mean)"
+                    if math.isfinite(res.achieved) and abs(res.achieved - target) <= 2 * se else "")),
     }
+
+
+def standard_error(values: list[float]) -> float:
+    """Standard error of the mean of the seeds' values (NaN with fewer than two finite)."""
+    v = [x for x in values if math.isfinite(x)]
+    if len(v) < 2:
+        return math.nan
+    m = sum(v) / len(v)
+    return math.sqrt(sum((x - m) ** 2 for x in v) / (len(v) - 1) / len(v))
 
 
 def write_calibration(path: str | Path, record: dict) -> None:

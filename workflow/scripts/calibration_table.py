@@ -14,7 +14,7 @@ for path in sm.input:
     rec = read_calibration_record(path)
     records[rec["study"]] = rec
 cols = ["study", "case", "parameter", "value", "target_decay_time", "achieved_decay_time", "relative_error",
-        "bracketed", "converged", "engine", "seeds", "note"]
+        "achieved_standard_error", "bracketed", "converged", "within_seed_noise", "engine", "seeds", "note"]
 table = pd.DataFrame([{k: r.get(k) for k in cols} | {"evaluations": len(r["evaluations"])} for r in records.values()])
 table.to_csv(sm.output.table, index=False)
 calibration_plot(records, sm.output.plot)
