@@ -23,6 +23,8 @@ include: "workflow/rules/metrics.smk"
 include: "workflow/rules/verification.smk"
 include: "workflow/rules/aggregate.smk"
 include: "workflow/rules/report.smk"
+include: "workflow/rules/accuracy.smk"
+include: "workflow/rules/stability.smk"
 
 
 rule all:

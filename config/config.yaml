@@ -64,3 +64,19 @@ verification:
   scene: config/scenes/single_drop.yaml
   restitution: [0.5, 0.7, 0.9]
   tolerance: 0.02                  # absolute, on the achieved coefficient
+
+# What accuracy costs in time (target `accuracy`, issue 6): the baseline scene over time
+# steps and contact softening, on every engine, repeated over seeds (the noise floor).
+accuracy:
+  enabled: true
+  study: config/studies/accuracy.yaml
+  engines: [reference, liggghts, yade]
+  seeds: [1, 2, 3]
+  engine_seeds:
+    yade: 2          # YADE costs ~3x the reference per step; two seeds still give a spread
+  targets: [0.01, 0.05]
+
+# Hard cases that must stay numerically stable (target `stability`, not in `rule all`).
+stability:
+  study: config/studies/stability.yaml
+  engines: [reference, liggghts, yade]

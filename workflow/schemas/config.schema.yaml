@@ -107,4 +107,41 @@ properties:
     required: [enabled]
     if: {properties: {enabled: {const: true}}}
     then: {required: [enabled, scene, restitution, tolerance]}
+  accuracy:
+    type: object
+    additionalProperties: false
+    description: the accuracy-versus-cost study (its own target `accuracy`), run on its own engines and seeds
+    properties:
+      enabled: {type: boolean, description: part of `rule all` and the report}
+      study: {type: string, description: the study file (config/studies/accuracy.yaml)}
+      engines:
+        type: array
+        items: {type: string, enum: [reference, liggghts, yade]}
+        minItems: 1
+      seeds:
+        type: array
+        items: {type: integer, minimum: 0}
+        minItems: 2
+      engine_seeds:
+        type: object
+        additionalProperties: {type: integer, minimum: 2}
+      targets:
+        type: array
+        description: accuracies (relative error) to recommend the cheapest setting for
+        items: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
+        minItems: 1
+    required: [enabled]
+    if: {properties: {enabled: {const: true}}}
+    then: {required: [enabled, study, engines, seeds, targets]}
+  stability:
+    type: object
+    additionalProperties: false
+    description: the hard cases (target `stability`, not part of `rule all`)
+    properties:
+      study: {type: string, description: the case file (config/studies/stability.yaml)}
+      engines:
+        type: array
+        items: {type: string, enum: [reference, liggghts, yade]}
+        minItems: 1
+    required: [study, engines]
 required: [studies, engines, seeds, calibration, crosscheck, verification]

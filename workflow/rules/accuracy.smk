@@ -1,0 +1,1 @@
+# The accuracy-versus-cost study (target `accuracy`).

@@ -1,0 +1,1 @@
+# The hard cases of config/studies/stability.yaml on every engine (target `stability`).
