@@ -10,6 +10,8 @@ the calibration fits (`fit:`); its other cases are predictions.
 Override order, later wins: the pipeline config's `overrides` (defaults for every case,
 e.g. a coarser step), the study's, the case's, the packing seed, and last the calibrated
 value of the one fitted parameter. A None value removes the key from the base scene.
+The one override key that is not a scene field, `stiffness_scale`, softens every
+material when the case is resolved (damper_analysis.softening).
 Relative paths in a study file are relative to that file.
 """
 
@@ -197,8 +199,12 @@ def write_resolved_scene(base: str | Path, overrides: dict, out: str | Path, *,
     from .scene import dump_scene
     from .timestep import stable_derived
 
+    from .softening import KEY as SOFTENING, softened
+
     extra = read_calibration(calibration) if calibration else None
-    scene = load_scene(base, compose(overrides, extra))
+    layers = compose(overrides, extra)
+    scale = layers.pop(SOFTENING, 1.0)  # a transform of the materials, not a scene field
+    scene = softened(load_scene(base, layers), scale)
     stable_derived(scene)  # refuse an unstable step here, before any engine starts
     out = Path(out)
     out.parent.mkdir(parents=True, exist_ok=True)

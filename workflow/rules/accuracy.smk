@@ -1,1 +1,51 @@
-# The accuracy-versus-cost study (target `accuracy`).
+# The accuracy-versus-cost study (target `accuracy`; issue 6): the cases of
+# config/studies/accuracy.yaml run through the same resolve_scene / run_case /
+# study_metrics rules as the paper's studies, on accuracy.engines and accuracy.seeds.
+# Here each setting's errors against the engine's converged setting, the seed noise, the
+# cost (wall-clock from the benchmark files, and steps), the Pareto front and the cheapest
+# setting per accuracy target become one table, a plot and a recommendation.
+
+
+
+rule accuracy_table:
+    input:
+        metrics=expand("results/metrics/{study}.csv", study=ACC_STUDIES),
+        benchmarks=accuracy_benchmarks(),
+    output:
+        table=report(
+            "results/accuracy/table.csv",
+            caption="../report/accuracy.rst",
+            category="9. Accuracy versus cost",
+        ),
+        front="results/accuracy/pareto.csv",
+        recommended=report(
+            "results/accuracy/recommended.yaml",
+            caption="../report/accuracy.rst",
+            category="9. Accuracy versus cost",
+        ),
+        plot=report(
+            "results/plots/accuracy.png",
+            caption="../report/accuracy.rst",
+            category="9. Accuracy versus cost",
+        ),
+    params:
+        converged=["timestep", "f010"],
+        paper_case=["timestep", "paper_dt"],
+        reference=REFERENCE,
+        targets=ACC.get("targets", [0.01, 0.05]),
+        labels={s: {c: case.label for c, case in st.cases.items()} for s, st in ACC_STUDIES.items()},
+        benchmark_pattern=lambda w: "results/benchmarks/run_case/{study}/{case}/{engine}/seed{seed}.tsv",
+    log:
+        "logs/accuracy_table.log",
+    localrule: True
+    conda:
+        "../envs/damper.yaml"
+    script:
+        "../scripts/accuracy_table.py"
+
+
+rule accuracy:
+    input:
+        rules.accuracy_table.output,
+    default_target: False
+    localrule: True

@@ -33,8 +33,8 @@ def workdir_path(path):
     return os.path.relpath(path, here) if path.startswith(here + os.sep) else path
 
 
-def load_studies():
-    files = [locate(p) for p in config["studies"]]
+def load_studies(paths):
+    files = [locate(p) for p in paths]
     for f in files:
         validate(yaml.safe_load(Path(f).read_text()), schema="../schemas/study.schema.yaml")
     return study_tables.merge_tables(files)
@@ -60,8 +60,16 @@ def enabled_engines():
     return engines
 
 
-STUDIES = load_studies()
+STUDIES = load_studies(config["studies"])  # the paper's studies: Table 2, figures, calibration
 ENGINES = enabled_engines()
+# The accuracy study (accuracy.smk) runs through the same rules on its own engines and
+# seeds, without the config's `overrides` (its cases ARE the numerical settings).
+ACC = config.get("accuracy") or {"enabled": False}
+ACC_STUDIES = load_studies([ACC["study"]]) if ACC.get("study") else {}
+ACC_ENGINES = [e for e in ACC.get("engines", []) if not config.get("skip_unavailable_engines") or available(e)]
+for _name in set(STUDIES) & set(ACC_STUDIES):
+    raise ValueError(f"study {_name!r} is both in `studies` and in accuracy.study; rename one")
+RUN_STUDIES = {**STUDIES, **ACC_STUDIES}  # every study whose cases the run rules expand
 SEEDS = [int(s) for s in config["seeds"]]
 CAL = config["calibration"]
 VER = config["verification"]
@@ -78,8 +86,8 @@ if CAL["enabled"]:
 
 
 wildcard_constraints:
-    study="|".join(STUDIES),
-    engine="|".join(ENGINES),
+    study="|".join(RUN_STUDIES),
+    engine="|".join(dict.fromkeys(ENGINES + ACC_ENGINES)),
     seed=r"\d+",
     case=r"[A-Za-z0-9_]+",
     vcase=r"e[0-9.]+",
@@ -90,15 +98,21 @@ RUN = "results/runs/{study}/{case}/{engine}/seed{seed}"
 SCENE = "results/scenes/{study}/{case}/seed{seed}.yaml"
 
 
-def seeds_of(engine):
-    """The seeds an engine runs: all, or the first `engine_seeds[engine]` of them."""
-    n = (config.get("engine_seeds") or {}).get(engine)
-    return SEEDS[:n] if n else SEEDS
+def seeds_of(engine, study=None):
+    """The seeds an engine runs in a study: all, or the first `engine_seeds[engine]`."""
+    block = ACC if study in ACC_STUDIES else config
+    seeds = [int(s) for s in block["seeds"]]
+    n = (block.get("engine_seeds") or {}).get(engine)
+    return seeds[:n] if n else seeds
+
+
+def engines_of(study):
+    return ACC_ENGINES if study in ACC_STUDIES else ENGINES
 
 
 def run_keys(study):
     """(case, engine, seed) of every run of a study."""
-    return [(c, e, seed) for c in STUDIES[study].cases for e in ENGINES for seed in seeds_of(e)]
+    return [(c, e, seed) for c in RUN_STUDIES[study].cases for e in engines_of(study) for seed in seeds_of(e, study)]
 
 
 def runs_of(study, filename):
@@ -110,15 +124,25 @@ def runs_of(study, filename):
 
 
 def scenes_of(study):
-    return [SCENE.format(study=study, case=c, seed=seed) for c in STUDIES[study].cases for seed in SEEDS]
+    seeds = sorted({seed for _, _, seed in run_keys(study)})
+    return [SCENE.format(study=study, case=c, seed=seed) for c in RUN_STUDIES[study].cases for seed in seeds]
 
 
 def calibrated(study):
-    return CAL["enabled"] and STUDIES[study].fit is not None
+    return CAL["enabled"] and study in STUDIES and STUDIES[study].fit is not None
 
 
 def calibration_files():
     return [f"results/calibration/{s}.yaml" for s in STUDIES if calibrated(s)]
+
+
+def accuracy_benchmarks():
+    """The benchmark file (wall-clock) of every run of the accuracy study."""
+    return [
+        f"results/benchmarks/run_case/{s}/{c}/{e}/seed{seed}.tsv"
+        for s in ACC_STUDIES
+        for c, e, seed in run_keys(s)
+    ]
 
 
 def verification_runs(filename):
@@ -127,7 +151,7 @@ def verification_runs(filename):
 
 # Input and params functions ---------------------------------------------------------------
 def base_scene(wildcards):
-    return workdir_path(STUDIES[wildcards.study].base)
+    return workdir_path(RUN_STUDIES[wildcards.study].base)
 
 
 def calibration_input(wildcards):
@@ -137,8 +161,9 @@ def calibration_input(wildcards):
 def case_overrides(wildcards):
     """Everything that makes this case at this seed differ from the base scene, as params:
     editing one case in a study file changes only that case's params (and reruns it)."""
-    case = STUDIES[wildcards.study].case(wildcards.case)
-    return study_tables.case_overrides(case, int(wildcards.seed), OVERRIDES)
+    case = RUN_STUDIES[wildcards.study].case(wildcards.case)
+    extra = {} if wildcards.study in ACC_STUDIES else OVERRIDES
+    return study_tables.case_overrides(case, int(wildcards.seed), extra)
 
 
 def fit_overrides(wildcards):
@@ -215,4 +240,6 @@ def final_outputs():
         out += ["results/summary/calibration.csv", "results/plots/calibration.png"]
     if VCASES:
         out += ["results/verification.csv", "results/plots/verification.png"]
+    if ACC.get("enabled"):
+        out += ["results/accuracy/table.csv", "results/accuracy/recommended.yaml", "results/plots/accuracy.png"]
     return out

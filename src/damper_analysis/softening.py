@@ -1,0 +1,43 @@
+"""Contact softening, the common DEM shortcut: every Young's modulus scaled by one factor.
+
+Hertz gives the contact time t_c ~ E^(-2/5) and the critical step (eq. 8) the same
+scaling, so E x 0.01 allows a step about 6.3 x larger; the restitution and friction
+coefficients, and with them the loss per impact, are kept. What softening costs in
+accuracy is measured by the accuracy study (config/studies/accuracy.yaml), not assumed.
+
+It is not a scene field: a study case or the pipeline config asks for it with the
+override key `stiffness_scale`, applied when the case is resolved, so the resolved scene
+(the input every engine reads) carries explicit softened materials, named for it.
+"""
+
+from __future__ import annotations
+
+import math
+
+from .scene import Scene, SceneError, scene_from_dict
+
+KEY = "stiffness_scale"
+
+
+def softened_material(material: dict, scale: float) -> dict:
+    """A material mapping with E x scale (nu and density kept, so G scales with E)."""
+    out = dict(material)
+    out["E"] = material["E"] * scale
+    out["name"] = f"{material.get('name', 'custom')}@Ex{scale:g}"
+    out["note"] = f"E scaled by {scale:g} (contact softening) from {material['E']:.4g} Pa"
+    out.pop("G_reported", None)
+    return out
+
+
+def softened(scene: Scene, scale: float) -> Scene:
+    """The scene with every material's Young's modulus (walls and all particle groups)
+    multiplied by `scale`; scale 1 returns the scene unchanged."""
+    if not (isinstance(scale, (int, float)) and math.isfinite(scale) and 0 < scale <= 1):
+        raise SceneError(f"{KEY}: {scale!r} is not allowed; give a factor in (0, 1] (1 = no softening)")
+    if scale == 1:
+        return scene
+    data = scene.model_dump(mode="json", exclude_none=True)
+    data["container"]["wall_material"] = softened_material(data["container"]["wall_material"], scale)
+    for group in data["particles"]["groups"]:
+        group["material"] = softened_material(group["material"], scale)
+    return scene_from_dict(data, source=f"{scene.name} softened x{scale:g}")
