@@ -70,6 +70,8 @@ verification:
 accuracy:
   enabled: true
   study: config/studies/accuracy.yaml
+  converged: timestep/f010    # the finest setting: every error is measured against it
+  paper_case: timestep/paper_dt
   engines: [reference, liggghts, yade]
   seeds: [1, 2, 3]
   engine_seeds:

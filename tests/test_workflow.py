@@ -59,7 +59,17 @@ def test_dry_run_plans_every_case_of_the_default_config(tmp_path):
     expected = {(s, c, e, str(seed)) for s, st in table.studies.items() for c in st.cases
                 for e in cfg["engines"] for seed in seeds[e]}
     planned = {(j["study"], j["case"], j["engine"], j["seed"]) for j in planned_jobs(out.stdout, "run_case")}
-    assert planned == expected
+    paper = {k for k in planned if k[0] in table.studies}
+    assert paper == expected
+    # The accuracy study (rule all includes it): every setting x engine x seed.
+    acc = cfg["accuracy"]
+    acc_table = study_table(REPO / acc["study"])
+    acc_seeds = {e: acc["seeds"][: (acc.get("engine_seeds") or {}).get(e, len(acc["seeds"]))] for e in acc["engines"]}
+    assert planned - paper == {(s, c, e, str(seed)) for s, st in acc_table.studies.items() for c in st.cases
+                               for e in acc["engines"] for seed in acc_seeds[e]}
+    fractions = {c.overrides["numerics"].get("timestep_fraction") for c in acc_table.studies["timestep"].cases.values()}
+    assert len(fractions - {None}) >= 6 and max(fractions - {None}) >= 0.9
+    assert {c.overrides.get("stiffness_scale") for c in acc_table.studies["softening"].cases.values()} == {0.1, 0.01}
     assert len(expected) == 10 * sum(len(v) for v in seeds.values())  # the paper's 10 cases of Table 2
     assert len(cfg["seeds"]) >= 3 and set(cfg["engines"]) == {"reference", "liggghts", "yade"}
     assert {j["study"] for j in planned_jobs(out.stdout, "calibrate")} == set(table.studies)
@@ -136,6 +146,31 @@ def test_tiny_pipeline_verification_and_report(tiny):
     assert len(html) > 100_000 and "table2" in html and "summary.csv" in html
 
 
+@pytest.mark.slow
+@pytest.mark.engine
+def test_tiny_pipeline_accuracy_table_and_recommendation(tiny):
+    cfg = yaml.safe_load(TINY.read_text())["accuracy"]
+    acc = study_table(REPO / cfg["study"])
+    table = pd.read_csv(tiny / "results" / "accuracy" / "table.csv")
+    assert set(zip(table["study"], table["case"])) == {(s, c) for s, st in acc.studies.items() for c in st.cases}
+    conv = table[table["converged"]]
+    assert len(conv) == len(cfg["engines"]) and (conv["decay_time_error"] == 0).all()
+    # A coarser step costs fewer steps: steps scale as 1/fraction (settling included).
+    steps = table.set_index("case")["steps"]
+    assert steps["f010"] / steps["f050"] == pytest.approx(5.0, rel=0.01)
+    for col in ["decay_time_error", "decay_time_error_se", "e_diss_3periods_error", "seconds", "decay_time_noise_floor"]:
+        assert table[col].map(math.isfinite).all(), col
+    rec = yaml.safe_load((tiny / "results" / "accuracy" / "recommended.yaml").read_text())["recommended"]
+    for engine in cfg["engines"]:
+        for target in cfg["targets"]:
+            r = rec[engine][f"{target:g}"]
+            row = table[(table["study"] == r["study"]) & (table["case"] == r["case"]) & (table["engine"] == engine)]
+            assert len(row) == 1
+            if r["resolved"]:
+                assert r["error_bound"] <= target
+    assert (tiny / "results" / "plots" / "accuracy.png").stat().st_size > 10_000
+
+
 def _mini(work: Path, cases: dict, engines=("reference",)) -> Path:
     """A reference-only config of one tiny study in `work`; returns the config path."""
     tiny_overrides = {
@@ -152,6 +187,7 @@ def _mini(work: Path, cases: dict, engines=("reference",)) -> Path:
                skip_unavailable_engines=False)
     cfg["calibration"] = {"enabled": False}
     cfg["verification"] = {"enabled": False}
+    cfg["accuracy"] = {"enabled": False}
     path = work / "config" / "config.yaml"
     path.write_text(yaml.safe_dump(cfg))
     return path

@@ -31,3 +31,11 @@ verification:
   scene: config/scenes/single_drop.yaml
   restitution: [0.7]
   tolerance: 0.02
+accuracy:
+  enabled: true
+  study: .test/config/studies/accuracy.yaml
+  converged: timestep/f010
+  paper_case: timestep/paper_dt
+  engines: [reference]
+  seeds: [1, 2]
+  targets: [0.01, 0.05]

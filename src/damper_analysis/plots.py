@@ -294,9 +294,12 @@ def accuracy_plot(table: pd.DataFrame, front: pd.DataFrame, out: str | Path, *, 
             ax.axhline(100 * t, color="0.3", ls=":", lw=0.8)
             ax.text(ax.get_xlim()[0] if False else 0.99, 100 * t, f"{t:.0%}", transform=ax.get_yaxis_transform(),
                     ha="right", va="bottom", fontsize=7, color="0.3")
+        if not any(np.isfinite(line.get_ydata()).any() for line in ax.get_lines() if len(line.get_ydata())):
+            ax.text(0.5, 0.5, "no finite errors (did the runs decay?)", transform=ax.transAxes, ha="center")
+            continue
         ax.set_xscale("log")
         ax.set_yscale("log")
-        ax.set_xlabel("wall-clock per run (s)")
+        ax.set_xlabel("CPU time per run (s)")
         ax.set_title(f"error of the {titles.get(m, m)}", fontsize=9)
     axes[0].set_ylabel("|error| vs the converged setting (%)")
     axes[0].plot([], [], "s", mfc="none", mec="0.3", ms=9, label="softened E")

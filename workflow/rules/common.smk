@@ -70,6 +70,12 @@ ACC_ENGINES = [e for e in ACC.get("engines", []) if not config.get("skip_unavail
 for _name in set(STUDIES) & set(ACC_STUDIES):
     raise ValueError(f"study {_name!r} is both in `studies` and in accuracy.study; rename one")
 RUN_STUDIES = {**STUDIES, **ACC_STUDIES}  # every study whose cases the run rules expand
+for _key in ("converged", "paper_case"):
+    if ACC_STUDIES and ACC.get(_key):
+        _s, _c = ACC[_key].split("/")
+        if _s not in ACC_STUDIES or _c not in ACC_STUDIES[_s].cases:
+            raise ValueError(f"accuracy.{_key}: {ACC[_key]!r} is not a study/case of {ACC['study']}; "
+                             f"it has: {', '.join(f'{s}/{c}' for s, st in ACC_STUDIES.items() for c in st.cases)}")
 SEEDS = [int(s) for s in config["seeds"]]
 CAL = config["calibration"]
 VER = config["verification"]

@@ -114,6 +114,14 @@ properties:
     properties:
       enabled: {type: boolean, description: part of `rule all` and the report}
       study: {type: string, description: the study file (config/studies/accuracy.yaml)}
+      converged:
+        type: string
+        pattern: "^[A-Za-z0-9_]+/[A-Za-z0-9_]+$"
+        description: study/case of the finest setting, every error is measured against it
+      paper_case:
+        type: [string, "null"]
+        pattern: "^[A-Za-z0-9_]+/[A-Za-z0-9_]+$"
+        description: study/case of the paper's own setting (ringed on the plot)
       engines:
         type: array
         items: {type: string, enum: [reference, liggghts, yade]}
@@ -132,7 +140,7 @@ properties:
         minItems: 1
     required: [enabled]
     if: {properties: {enabled: {const: true}}}
-    then: {required: [enabled, study, engines, seeds, targets]}
+    then: {required: [enabled, study, converged, engines, seeds, targets]}
   stability:
     type: object
     additionalProperties: false
