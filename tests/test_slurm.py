@@ -134,7 +134,7 @@ def test_liggghts_runs_inside_a_job_step(cluster, tmp_path):
 def _tiny_config(workdir: Path, *, liggghts_mpi: int) -> Path:
     """The CI tiny config (.test/config/config.yaml), cut to what a cluster check needs:
     the `number` study (2 cases), seed 1, reference + LIGGGHTS (on `liggghts_mpi` ranks),
-    no calibration or verification stage (they add runs, not cluster features)."""
+    no calibration, verification or accuracy stage (they add runs, not cluster features)."""
     config = yaml.safe_load((ROOT / ".test" / "config" / "config.yaml").read_text())
     studies = yaml.safe_load((ROOT / ".test" / "config" / "studies" / "tiny.yaml").read_text())
     studies["base"] = str(ROOT / "config" / "scenes" / "baseline.yaml")
@@ -146,6 +146,7 @@ def _tiny_config(workdir: Path, *, liggghts_mpi: int) -> Path:
                   skip_unavailable_engines=False, engine_options={"liggghts": {"mpi": liggghts_mpi}})
     config["calibration"]["enabled"] = False
     config["verification"]["enabled"] = False
+    config.pop("accuracy", None)  # absent = disabled
     path = workdir / "config" / "config.yaml"
     path.write_text(yaml.safe_dump(config, sort_keys=False))
     return path

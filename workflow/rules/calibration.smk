@@ -25,6 +25,9 @@ rule calibrate:
         workdir=lambda w, output: os.path.splitext(output[0])[0],
     log:
         "logs/calibrate/{study}.log",
+    resources:
+        runtime=calibration_runtime,
+        mem_mb=calibration_mem_mb,
     benchmark:
         "results/benchmarks/calibrate/{study}.tsv"
     conda:

@@ -18,6 +18,7 @@ rule study_metrics:
         parameter=CAL.get("parameter") if CAL["enabled"] else None,
     log:
         "logs/study_metrics/{study}.log",
+    localrule: True
     conda:
         "../envs/damper.yaml"
     script:

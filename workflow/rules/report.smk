@@ -22,6 +22,7 @@ rule plot_decay:
         runs=lambda w: run_keys(w.study),
     log:
         "logs/plot_decay/{study}.log",
+    localrule: True
     conda:
         "../envs/damper.yaml"
     script:
@@ -59,6 +60,7 @@ rule plot_summary:
         reference=REFERENCE,
     log:
         "logs/plot_summary.log",
+    localrule: True
     conda:
         "../envs/damper.yaml"
     script:

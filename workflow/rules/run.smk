@@ -21,10 +21,15 @@ rule run_case:
     benchmark:
         "results/benchmarks/run_case/{study}/{case}/{engine}/seed{seed}.tsv"
     threads: engine_threads
+    # Cluster resources from the scene size (common.smk "Cluster resources"); reference
+    # runs are grouped so that many short ones do not flood the scheduler.
+    group: run_group
     resources:
-        tasks=mpi_tasks,
+        tasks=slurm_tasks,
         cpus_per_task=cpus_per_task,
         mpi=mpi_launcher,
+        runtime=run_case_runtime,
+        mem_mb=run_case_mem_mb,
     conda:
         "../envs/damper.yaml"
     script:

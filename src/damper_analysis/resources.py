@@ -1,0 +1,126 @@
+"""Cluster resources of one engine run (Slurm's --time and --mem), estimated from its scene.
+
+Wall time = Snakemake's start-up in the job + the engine's start-up + steps x cost per
+step, with steps = (settling_time + duration) / dt (dt as the run resolves it,
+`timestep.stable_derived`) and a cost per step linear in the particle count. Memory = the
+job's footprint with a handful of particles (Snakemake inside the job, the script, the
+engine) + a share per particle (+ one engine process per extra MPI rank). Both are
+multiplied by a safety factor, never below a floor, and doubled on every retry (Snakemake's
+`attempt` 2, 3, ...): a job Slurm kills for time or memory comes back with twice as much.
+
+Where the numbers come from (this 2-core machine; README "Measured here"):
+- cost per step, on a quiet machine: bench/bench_engines.py (baseline, 70 steel 4 mm
+  spheres): LIGGGHTS 12.8, reference 15.6, YADE -j1 32-48 us/step; bench/bench_reference.py:
+  the reference 0.30 us per particle-step at 70 and 700 spheres, 0.43 at 7,000;
+  bench/bench_mpi.py: LIGGGHTS on a 20,000-sphere long box 1,460 us/step on 1 rank, 980 on
+  2 (speed-up 1.5 = 0.75 x ranks). LIGGGHTS' line is the one through its two measured
+  points (70 and 20,000 spheres); the reference's and YADE's are rounded up from theirs.
+- TIME_SAFETY: in the pipeline (two jobs on the 2 shared cores, results/runs/*/trace.json)
+  the engines ran 1.2-1.7 x slower per step than in the benches at 30-160 spheres, up to
+  2.5 x (YADE, 20,000 spheres, load 4) and 3 x on a few short runs.
+- MPI exchange: LIGGGHTS on 6 spheres ran 26 us/step on 2 ranks against 11 on 1: below a
+  few hundred spheres per rank the halo exchange, not the contacts, sets the pace.
+- memory: `sstat` MaxRSS of whole jobs on the CI cluster (ci/slurm, the tiny pipeline, 6
+  spheres): reference 444, LIGGGHTS on 2 ranks 535, YADE 687 MB, of which ~260 MB are the
+  two Snakemake processes of the job; per particle, from the peak RSS of `damper run` at
+  70, 2,000 and 20,000 spheres: reference and LIGGGHTS 1.6 kB, YADE 14 kB; an extra
+  LIGGGHTS rank 15-40 MB.
+A cluster whose nodes are slower, or a scene far from these, is covered by the safety
+factors first and by the retries after; `set-resources` in profiles/slurm replaces an
+estimate outright (ci/slurm/README.md).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from .scene import Scene
+from .timestep import stable_derived
+
+
+@dataclass(frozen=True)
+class EngineCost:
+    """What one engine run costs, in the units of its measurement."""
+
+    fixed_us: float  # per step with no particles: box, walls, output
+    particle_us: float  # per particle-step
+    startup_s: float  # interpreter, imports, JIT compile or engine start, deck, parsing
+    base_mb: float  # resident memory of the whole job with a handful of particles
+    particle_kb: float  # per particle (arrays, neighbour lists, contacts)
+    rank_mb: float = 0.0  # each MPI rank beyond the first (another engine process)
+
+
+COSTS = {
+    # start-up: numba's compile when its cache is cold (~20 s); LIGGGHTS and YADE start in a few s
+    "reference": EngineCost(fixed_us=10.0, particle_us=0.30, startup_s=30.0, base_mb=450.0, particle_kb=2.0),
+    "liggghts": EngineCost(fixed_us=8.0, particle_us=0.073, startup_s=20.0, base_mb=500.0, particle_kb=2.0,
+                           rank_mb=40.0),
+    "yade": EngineCost(fixed_us=7.0, particle_us=0.50, startup_s=20.0, base_mb=700.0, particle_kb=16.0),
+}
+MPI_EFFICIENCY = 0.75  # speed-up on N ranks = 0.75 N (bench/bench_mpi.py)
+MPI_EXCHANGE_US = 20.0  # per step on more than one rank
+JOB_STARTUP_S = 30.0  # Snakemake starting inside the job (two processes), before the script
+TIME_SAFETY = 3.0  # a shared node runs 1.2-3 x slower than the benches (above)
+MEM_SAFETY = 1.5  # RSS is polled (JobAcctGatherFrequency) and peaks between polls
+MIN_MINUTES = 5  # schedulers round small limits badly; a short job still backfills
+MIN_MEM_MB = 500
+
+
+def _cost(engine: str) -> EngineCost:
+    if engine not in COSTS:
+        raise ValueError(f"engine {engine!r} has no cost model; allowed: {', '.join(COSTS)}")
+    return COSTS[engine]
+
+
+def _check(attempt: int, ranks: int) -> None:
+    if not isinstance(attempt, int) or attempt < 1:
+        raise ValueError(f"attempt {attempt!r} must be an integer >= 1 (Snakemake's first try is 1)")
+    if not isinstance(ranks, int) or ranks < 1:
+        raise ValueError(f"ranks {ranks!r} must be an integer >= 1 (MPI processes of one run)")
+
+
+def retry_factor(attempt: int) -> int:
+    """x 2 per retry: 1, 2, 4, ... on attempts 1, 2, 3, ..."""
+    _check(attempt, 1)
+    return 2 ** (attempt - 1)
+
+
+def run_steps(scene: Scene) -> int:
+    """Time steps of a run: settling plus the run after release, at the resolved step."""
+    d = stable_derived(scene)
+    return d.settle_steps + d.steps
+
+
+def step_us(engine: str, n_particles: int, ranks: int = 1) -> float:
+    """Estimated cost of one step, microseconds."""
+    _check(1, ranks)
+    c = _cost(engine)
+    us = c.fixed_us + c.particle_us * n_particles
+    if ranks > 1:
+        us = us / (MPI_EFFICIENCY * ranks) + MPI_EXCHANGE_US
+    return us
+
+
+def compute_seconds(scene: Scene, engine: str, ranks: int = 1) -> float:
+    """Estimated time of the engine's time loop alone (no start-up, no safety factor)."""
+    return run_steps(scene) * step_us(engine, scene.particles.count, ranks) * 1e-6
+
+
+def run_minutes(scene: Scene, engine: str, attempt: int = 1, *, ranks: int = 1, runs: int = 1) -> int:
+    """Slurm --time of a job that runs the scene `runs` times in one process (a calibration
+    does), minutes: (start-up + runs x time loop) x safety, at least MIN_MINUTES, x 2 per retry."""
+    _check(attempt, ranks)
+    if not isinstance(runs, int) or runs < 1:
+        raise ValueError(f"runs {runs!r} must be an integer >= 1")
+    seconds = JOB_STARTUP_S + _cost(engine).startup_s + runs * compute_seconds(scene, engine, ranks)
+    return max(MIN_MINUTES, math.ceil(TIME_SAFETY * seconds / 60)) * retry_factor(attempt)
+
+
+def run_mem_mb(scene: Scene, engine: str, attempt: int = 1, *, ranks: int = 1) -> int:
+    """Slurm --mem of one run's job, MB: (base + per particle + per extra rank) x safety,
+    at least MIN_MEM_MB, x 2 per retry."""
+    _check(attempt, ranks)
+    c = _cost(engine)
+    mb = c.base_mb + c.particle_kb * scene.particles.count / 1024 + c.rank_mb * (ranks - 1)
+    return max(MIN_MEM_MB, math.ceil(MEM_SAFETY * mb)) * retry_factor(attempt)

@@ -1,0 +1,131 @@
+"""Cluster resources of a run from its scene (damper_analysis.resources): time grows with the
+steps and the particles, memory with the particles and the MPI ranks, both double on every
+retry and never fall below their floors; bad input is refused, naming it."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+
+from damper_analysis import resources as r
+from damper_analysis.materials import REPO_ROOT
+from damper_analysis.scene import load_scene
+from damper_analysis.timestep import stable_derived
+
+BASELINE = REPO_ROOT / "config" / "scenes" / "baseline.yaml"
+
+
+def scene(**over):
+    """The baseline scene with dotted overrides given as keyword arguments (a__b = a.b)."""
+    return load_scene(BASELINE, {k.replace("__", "."): v for k, v in over.items()})
+
+
+def test_steps_are_settling_plus_run_at_the_resolved_step():
+    s = scene()
+    dt = stable_derived(s).timestep
+    expected = (s.numerics.settling_time + s.numerics.duration) / dt
+    # each stage is rounded to whole steps on its own: at most one step off per stage
+    assert abs(r.run_steps(s) - expected) <= 2
+
+
+def test_compute_time_is_proportional_to_the_steps():
+    # a run twice as long at the same step and particles: twice the time loop
+    short, long = scene(numerics__duration=1.0), scene(numerics__duration=2.0)
+    ratio = r.compute_seconds(long, "reference") / r.compute_seconds(short, "reference")
+    assert ratio == pytest.approx(r.run_steps(long) / r.run_steps(short), rel=1e-12)
+    assert ratio > 1.8  # settling (0.15 s) is common to both
+
+
+@pytest.mark.parametrize("engine", sorted(r.COSTS))
+def test_cost_per_step_is_the_measured_line_in_the_particle_count(engine):
+    c = r.COSTS[engine]
+    assert r.step_us(engine, 0) == c.fixed_us
+    assert r.step_us(engine, 1000) - r.step_us(engine, 0) == pytest.approx(1000 * c.particle_us)
+
+
+def test_cost_per_step_matches_the_benches_it_comes_from():
+    # bench/bench_engines.py at 70 spheres; bench/bench_mpi.py at 20,000 spheres on 1 rank.
+    # The model is a line rounded up from them: within 35 % at 70 spheres (YADE's bench
+    # spread is 32-48 us), within 1 % at the LIGGGHTS points it was drawn through.
+    assert r.step_us("liggghts", 70) == pytest.approx(12.8, rel=0.05)
+    assert r.step_us("liggghts", 20_000) == pytest.approx(1460, rel=0.01)
+    assert 15.6 <= r.step_us("reference", 70) <= 15.6 * 2.1
+    assert 32 <= r.step_us("yade", 70) <= 48
+
+
+def test_mpi_speed_up_at_large_size_and_exchange_cost_at_small():
+    # 20,000 spheres on 2 ranks: bench_mpi's speed-up 1.49 within 10 %
+    speed_up = r.step_us("liggghts", 20_000) / r.step_us("liggghts", 20_000, ranks=2)
+    assert speed_up == pytest.approx(1460 / 980, rel=0.10)
+    # 6 spheres: 2 ranks are slower than 1 (measured 26 against 11 us/step)
+    assert r.step_us("liggghts", 6, ranks=2) > r.step_us("liggghts", 6)
+
+
+def test_runtime_grows_with_the_particles():
+    small, large = scene(particles__count=20), scene(particles__count=120)
+    for engine in r.COSTS:
+        assert r.compute_seconds(large, engine) > r.compute_seconds(small, engine)
+
+
+def test_runtime_covers_the_estimate_with_the_safety_factor():
+    # a long run, far above the floor: (start-up + loop) x safety, rounded up to a minute
+    s = scene(numerics__duration=20.0)
+    seconds = r.JOB_STARTUP_S + r.COSTS["yade"].startup_s + r.compute_seconds(s, "yade")
+    minutes = r.run_minutes(s, "yade")
+    assert minutes > r.MIN_MINUTES
+    assert minutes == math.ceil(r.TIME_SAFETY * seconds / 60)
+
+
+def test_calibration_time_is_its_trials_times_one_run():
+    s = scene(numerics__duration=20.0)
+    one = r.compute_seconds(s, "reference")
+    fixed = r.JOB_STARTUP_S + r.COSTS["reference"].startup_s
+    assert r.run_minutes(s, "reference", runs=16) == math.ceil(r.TIME_SAFETY * (fixed + 16 * one) / 60)
+
+
+def test_memory_grows_with_particles_and_ranks():
+    few, many = scene(particles__count=20), scene(particles__count=20_000, particles__diameter=0.0005)
+    for engine in r.COSTS:
+        assert r.run_mem_mb(many, engine) > r.run_mem_mb(few, engine)
+    # YADE keeps ~14 kB per sphere (measured): 20,000 more spheres cost > 200 MB
+    assert r.run_mem_mb(many, "yade") - r.run_mem_mb(few, "yade") > 200
+    assert r.run_mem_mb(few, "liggghts", ranks=4) > r.run_mem_mb(few, "liggghts", ranks=1)
+
+
+def test_memory_covers_the_measured_job_footprint():
+    # whole-job MaxRSS on the CI cluster with 6 spheres (sstat): an estimate below it
+    # would be killed on every first attempt
+    s = scene(particles__count=6)
+    measured = {"reference": 444, "yade": 687}
+    for engine, mb in measured.items():
+        assert r.run_mem_mb(s, engine) >= 1.2 * mb
+    assert r.run_mem_mb(s, "liggghts", ranks=2) >= 1.2 * 535
+
+
+@pytest.mark.parametrize("engine", sorted(r.COSTS))
+def test_every_retry_doubles_time_and_memory(engine):
+    s = scene()
+    t1, m1 = r.run_minutes(s, engine), r.run_mem_mb(s, engine)
+    for attempt in (2, 3, 4):
+        assert r.run_minutes(s, engine, attempt) == t1 * 2 ** (attempt - 1)
+        assert r.run_mem_mb(s, engine, attempt) == m1 * 2 ** (attempt - 1)
+
+
+def test_floors_hold_for_a_tiny_run_and_retries_still_grow():
+    s = scene(particles__count=1, numerics__duration=0.01, numerics__output_interval=0.001,
+              numerics__settling_time=0.01)
+    assert r.run_minutes(s, "reference") == r.MIN_MINUTES
+    assert r.run_mem_mb(s, "reference") >= r.MIN_MEM_MB
+    assert r.run_minutes(s, "reference", 2) == 2 * r.MIN_MINUTES
+
+
+@pytest.mark.parametrize("call, message", [
+    (lambda s: r.run_minutes(s, "lammps"), "engine 'lammps' has no cost model; allowed: reference, liggghts, yade"),
+    (lambda s: r.run_mem_mb(s, "reference", 0), "attempt 0 must be an integer >= 1"),
+    (lambda s: r.run_minutes(s, "liggghts", ranks=0), "ranks 0 must be an integer >= 1"),
+    (lambda s: r.run_minutes(s, "reference", runs=0), "runs 0 must be an integer >= 1"),
+])
+def test_bad_input_is_refused_naming_it(call, message):
+    with pytest.raises(ValueError, match=message.replace("(", r"\(")):
+        call(scene())
