@@ -9,7 +9,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from damper_analysis.accuracy import error_bound, paired_error, pareto_front, recommend, setting_table
+from damper_analysis.accuracy import error_bound, paired_error, pareto_front, recommend, setting_table, verdict
 from damper_analysis.crosscheck import drop_restitution
 from damper_analysis.runner import run_scene
 from damper_analysis.scene import SceneError, load_scene
@@ -117,3 +117,17 @@ def test_recommendation_says_when_the_seeds_cannot_resolve_the_target():
     assert error_bound(row) > 0.05
     rec = recommend(table, [0.05])["reference"]["0.05"]
     assert rec["resolved"] is False and rec["case"] == "f010" and "standard errors" in rec["why"]
+
+
+def test_a_setting_whose_unresolved_metric_is_consistent_with_zero_is_within_noise():
+    # Decay time: +1.9 % with a 6 % scatter (unresolved); energy in 3 periods: +1 % on
+    # every seed (resolved, inside 5 %). Nothing shows it is worse than 5 %.
+    runs = _runs({"f010": [0.60, 0.70, 0.80], "f050": [0.66, 0.66, 0.86]}, {"f010": 100.0, "f050": 20.0})
+    runs.loc[runs["case"] == "f050", "e_diss_3periods"] = 1.01 * runs.loc[runs["case"] == "f010", "e_diss_3periods"].to_numpy()
+    table = setting_table(runs, ("timestep", "f010"))
+    row = table.set_index("case").loc["f050"]
+    assert verdict(row, 0.05) == "within noise" and verdict(row, 0.005) == "fails"
+    rec = recommend(table, [0.05])
+    assert rec["reference"]["0.05"]["case"] == "f050" and rec["reference"]["0.05"]["verdict"] == "within noise"
+    assert "decay_time" in rec["reference"]["0.05"]["why"]
+    assert rec["all_engines"]["0.05"]["case"] == "f050"

@@ -16,8 +16,10 @@ floor, the scatter of the physics itself: an accuracy finer than it buys nothing
 
 A setting *meets* an accuracy T when |error| + z error_se <= T for every metric (decay
 time and energy dissipated in the first 3 periods): the bound, not the point estimate,
-must lie inside T. When even the finest comparison cannot resolve T with these seeds, the
-recommendation says so rather than pretending.
+must lie inside T. The decay time is a threshold crossing of a chaotic envelope, and a
+few seeds often cannot resolve it to T; a setting is then *within noise* of T when what
+is resolved meets T and what is not is consistent with zero (see `verdict`). The
+recommendation says which of the two it is, and why, rather than pretending.
 """
 
 from __future__ import annotations
@@ -105,6 +107,31 @@ def error_bound(row: pd.Series, z: float = Z) -> float:
     return max(bounds) if all(math.isfinite(b) for b in bounds) else math.inf
 
 
+def verdict(row: pd.Series, target: float, z: float = Z) -> str:
+    """Whether a setting is within `target` of the converged value:
+
+    'meets'      every metric's bound |error| + z se is within the target;
+    'within noise'  every metric either meets it, or its error is unresolved (|error| <=
+                 z se) and no larger than the target, and at least one metric meets it:
+                 nothing shows the setting is worse than the target, and what can be
+                 resolved is within it;
+    'fails'      otherwise (a resolved error, or a bound, beyond the target)."""
+    if row["converged"]:
+        return "meets"
+    states = []
+    for m in METRICS:
+        err, se = abs(row[f"{m}_error"]), row[f"{m}_error_se"]
+        if not (math.isfinite(err) and math.isfinite(se)):
+            return "fails"
+        if err + z * se <= target:
+            states.append("meets")
+        elif err <= z * se and err <= target:
+            states.append("noise")
+        else:
+            return "fails"
+    return "meets" if all(s == "meets" for s in states) else ("within noise" if "meets" in states else "fails")
+
+
 def pareto_front(table: pd.DataFrame, error: str = "bound") -> pd.DataFrame:
     """Per engine, the settings no other setting beats in both cost and error: sorted by
     seconds, each with a smaller error than every cheaper one."""
@@ -122,33 +149,70 @@ def pareto_front(table: pd.DataFrame, error: str = "bound") -> pd.DataFrame:
 
 
 def recommend(table: pd.DataFrame, targets: list[float], z: float = Z) -> dict:
-    """Per engine and accuracy target: the cheapest setting whose error bound is within
-    the target, or, when none is, why not (the resolution these seeds give)."""
+    """Per engine and accuracy target: the cheapest setting that `meets` the target, else
+    the cheapest one `within noise` of it (saying which metric the seeds cannot resolve),
+    else the converged setting with the reason. `all_engines`: the one setting that does
+    so on every engine at the least total cost (what a config that runs all engines with
+    one setting should use)."""
     t = table.copy()
     t["bound"] = t.apply(lambda r: error_bound(r, z), axis=1)
     out: dict = {}
+    for target in targets:
+        key = f"{target:g}"
+        t[f"verdict_{key}"] = t.apply(lambda r: verdict(r, target, z), axis=1)
     for engine, g in t.groupby("engine", sort=False):
         g = g.sort_values("seconds")
         out[engine] = {}
         for target in targets:
-            ok = g[(g["bound"] <= target) & ~g["converged"]]
             key = f"{target:g}"
-            if len(ok):
-                r = ok.iloc[0]
-                out[engine][key] = {"study": r["study"], "case": r["case"], "seconds": float(r["seconds"]),
-                                    "error_bound": float(r["bound"]), "resolved": True}
-            else:
-                conv = g[g["converged"]].iloc[0] if g["converged"].any() else None
-                best = g[~g["converged"]].sort_values("bound").iloc[0] if (~g["converged"]).any() else None
-                out[engine][key] = {
-                    "study": None if conv is None else conv["study"],
-                    "case": None if conv is None else conv["case"],
-                    "seconds": None if conv is None else float(conv["seconds"]),
-                    "error_bound": None if best is None else float(best["bound"]),
-                    "resolved": False,
-                    "why": (f"no coarser setting is shown to be within {target:.0%}: the best bound is "
-                            f"{best['bound']:.1%} (|error| + {z:g} standard errors over "
-                            f"{int(best['n_seeds'])} seeds); only the converged setting itself is certain")
-                    if best is not None else "only the converged setting was run",
-                }
+            out[engine][key] = _pick(g, key, target, z)
+    common = {}
+    for target in targets:
+        key = f"{target:g}"
+        rank = {"meets": 0, "within noise": 1}
+        ok = t[t[f"verdict_{key}"].isin(rank)]
+        n_engines = t["engine"].nunique()
+        cands = []
+        for (study, case), g in ok.groupby(["study", "case"], sort=False):
+            if len(g) == n_engines:
+                worst = max(rank[v] for v in g[f"verdict_{key}"])
+                cands.append((float(g["seconds"].sum()), worst, study, case))
+        cands.sort()
+        if cands:
+            secs, worst, study, case = cands[0]
+            common[key] = {"study": study, "case": case, "seconds_all_engines": secs,
+                           "verdict": "meets" if worst == 0 else "within noise"}
+        else:
+            common[key] = {"study": None, "case": None, "verdict": "none but the converged setting"}
+    out["all_engines"] = common
     return out
+
+
+def _pick(g: pd.DataFrame, key: str, target: float, z: float) -> dict:
+    """The recommendation of one engine for one target (see `recommend`)."""
+    coarse = g[~g["converged"]]
+    for wanted in ("meets", "within noise"):
+        ok = coarse[coarse[f"verdict_{key}"] == wanted]
+        if len(ok):
+            r = ok.iloc[0]
+            rec = {"study": r["study"], "case": r["case"], "seconds": float(r["seconds"]),
+                   "error_bound": float(r["bound"]), "verdict": wanted, "resolved": wanted == "meets"}
+            if wanted == "within noise":
+                rec["why"] = "; ".join(
+                    f"{m} error {r[f'{m}_error']:+.2%} is not resolved (+/- {z * r[f'{m}_error_se']:.2%} over "
+                    f"{int(r['n_seeds'])} seeds)" for m in METRICS
+                    if abs(r[f"{m}_error"]) + z * r[f"{m}_error_se"] > target)
+            return rec
+    conv = g[g["converged"]].iloc[0] if g["converged"].any() else None
+    best = coarse.sort_values("bound").iloc[0] if len(coarse) else None
+    return {
+        "study": None if conv is None else conv["study"],
+        "case": None if conv is None else conv["case"],
+        "seconds": None if conv is None else float(conv["seconds"]),
+        "error_bound": None if best is None else float(best["bound"]),
+        "verdict": "only the converged setting",
+        "resolved": False,
+        "why": (f"no coarser setting is within {target:.0%}: the best bound is {best['bound']:.1%} "
+                f"(|error| + {z:g} standard errors over {int(best['n_seeds'])} seeds)")
+        if best is not None else "only the converged setting was run",
+    }
