@@ -8,11 +8,14 @@ submit real jobs to it:
 - `damper run -e liggghts` inside a Slurm job step (`srun`), as the slurm executor and
   interactive users start it;
 - the tiny pipeline (.test/config, one study) through `profiles/slurm` (`--executor slurm`),
-  its LIGGGHTS cases on 2 MPI tasks, compared with the same configuration run locally.
+  its LIGGGHTS cases on 2 MPI tasks, compared with the same configuration run locally; each
+  job asked for the time and memory damper_analysis.resources estimates from its scene, the
+  reference runs bundled into one group job;
+- a job killed for memory (first attempt forced low) coming back with twice as much.
 
 Needs root and Debian 12 (apt and daemons), so it runs only when CI_SLURM is set, and is
 skipped, saying why, when the cluster cannot start. The cluster is torn down afterwards
-unless it was already up. About 3-4 minutes on 2 cores.
+unless it was already up. About 3 minutes on 2 cores.
 """
 
 from __future__ import annotations
@@ -213,17 +216,49 @@ def _numbers(obj, prefix=""):
         yield prefix.rstrip("."), float(obj)
 
 
-def _slurm_jobs(workdir: Path) -> dict[str, int]:
-    """{comment: tasks} of the slurm jobs this run submitted, from the executor's per-job
-    logs (kept on request) and slurmctld, which remembers finished jobs for MinJobAge =
-    300 s (ci/slurm/slurm.conf.in); the comment names the rule (or group) and wildcards."""
-    jobs = {}
-    for log in (workdir / ".snakemake" / "slurm_logs").rglob("*.log"):
+def _slurm_jobs(workdir: Path) -> dict[str, dict]:
+    """{comment: {tasks, cpus, mem_mb, minutes}} of the slurm jobs this run submitted, from
+    the executor's per-job logs (kept on request) and slurmctld, which remembers finished
+    jobs for MinJobAge = 300 s (ci/slurm/slurm.conf.in); the comment names the rule (or
+    group) and wildcards. A retried job appears once, as its last attempt."""
+    return dict(_slurm_job_list(workdir))
+
+
+def _slurm_job_list(workdir: Path) -> list[tuple[str, dict]]:
+    """(comment, request) of every slurm job this run submitted, retries included, in
+    the order of submission."""
+    jobs = []
+    for log in sorted((workdir / ".snakemake" / "slurm_logs").rglob("*.log"), key=lambda p: int(p.stem)):
         info = subprocess.run(["scontrol", "show", "job", log.stem], capture_output=True, text=True).stdout
-        m = re.search(r"NumTasks=(\d+).*?Comment=(\S+)", info, re.S)
+        m = re.search(r"Comment=(\S+)", info)
         if m:
-            jobs[m.group(2)] = int(m.group(1))
+            jobs.append((m.group(1), {**_job_request(info), "log": log}))
     return jobs
+
+
+def _job_request(info: str) -> dict:
+    """What a job asked slurm for, from `scontrol show job`."""
+    field = lambda name: re.search(rf"\b{name}=(\S+)", info).group(1)  # noqa: E731
+    mem = re.fullmatch(r"(\d+)([MG])", field("MinMemoryNode"))
+    h, m, s = (int(x) for x in field("TimeLimit").split(":")[-3:])
+    return {"tasks": int(field("NumTasks")), "cpus": int(field("NumCPUs")),
+            "mem_mb": int(mem.group(1)) * (1024 if mem.group(2) == "G" else 1),
+            "minutes": 60 * h + m + s / 60, "state": field("JobState")}
+
+
+def _expected_requests(workdir: Path, runs: list[Path], mpi: int) -> dict[str, dict]:
+    """What damper_analysis.resources asks for each run (first attempt), by engine/case."""
+    from damper_analysis import resources
+    from damper_analysis.scene import load_scene
+
+    out = {}
+    for run in runs:
+        study, case, engine, seed = run.parts[-4:]
+        scene = load_scene(workdir / "results" / "scenes" / study / case / f"{seed}.yaml")
+        ranks = mpi if engine == "liggghts" else 1
+        out[f"{engine}/{case}"] = {"mem_mb": resources.run_mem_mb(scene, engine, ranks=ranks),
+                                   "minutes": resources.run_minutes(scene, engine, ranks=ranks)}
+    return out
 
 
 def test_tiny_pipeline_on_slurm_equals_the_local_run(cluster, tmp_path):
@@ -247,8 +282,24 @@ def test_tiny_pipeline_on_slurm_equals_the_local_run(cluster, tmp_path):
         assert "2 by 1 by 1 MPI processor grid" in (run / "liggghts.log").read_text(), run
         assert json.loads((run / "trace.json").read_text())["mpi"] == mpi
     jobs = _slurm_jobs(on_slurm)
-    lig_tasks = [n for comment, n in jobs.items() if comment.startswith("rule_run_case") and "liggghts" in comment]
-    assert len(lig_tasks) == len(ligs) and all(n == mpi for n in lig_tasks), jobs
+    lig_jobs = {c: j for c, j in jobs.items() if c.startswith("rule_run_case") and "liggghts" in c}
+    assert len(lig_jobs) == len(ligs) and all(j["tasks"] == mpi for j in lig_jobs.values()), jobs
+
+    # Each job asked for the time and memory estimated from its scene: a LIGGGHTS run as
+    # damper_analysis.resources computes it for 2 ranks; the reference runs, bundled in one
+    # group job, for the sum of their memory and CPUs and the longest of their times.
+    want = _expected_requests(on_slurm, sorted(on_slurm.glob("results/runs/*/*/*/seed*")), mpi)
+    for comment, job in lig_jobs.items():
+        case = re.search(r"wildcards_number_(\w+?)_liggghts", comment).group(1)
+        assert (job["mem_mb"], job["minutes"]) == (want[f"liggghts/{case}"]["mem_mb"],
+                                                   want[f"liggghts/{case}"]["minutes"]), (comment, job, want)
+    refs = [k for k in want if k.startswith("reference/")]
+    groups = {c: j for c, j in jobs.items() if "reference_runs" in c}
+    assert len(groups) == 1, f"the {len(refs)} reference runs should be one slurm job: {jobs}"
+    (group,) = groups.values()
+    assert group["mem_mb"] == sum(want[k]["mem_mb"] for k in refs), (group, want)
+    assert group["minutes"] == max(want[k]["minutes"] for k in refs), (group, want)
+    assert (group["cpus"], group["tasks"]) == (len(refs), 1), group
 
     # The same configuration locally (profiles/default, 2 cores).
     _snakemake(local, "--profile", str(ROOT / "profiles" / "default"), "--cores", "2", timeout=300)
@@ -273,3 +324,30 @@ def test_tiny_pipeline_on_slurm_equals_the_local_run(cluster, tmp_path):
     assert sa[key].equals(sb[key])
     physics = [c for c in sa.select_dtypes("number").columns if not TIMING_KEYS.search(c)]
     np.testing.assert_allclose(sa[physics].to_numpy(float), sb[physics].to_numpy(float), rtol=RTOL, atol=ATOL)
+
+
+def test_a_job_killed_for_memory_comes_back_with_twice_as_much(cluster, tmp_path):
+    """profiles/slurm retries a failed job with `attempt` + 1, and run_case's resources
+    double with it. The first attempt of one reference run is forced to 300 MB, below the
+    ~450 MB such a job holds (two Snakemake processes and the solver; sstat, ci/slurm/README.md):
+    slurm kills it for memory, and it comes back with 600 MB and twice the estimated time
+    (the time is still damper_analysis.resources' estimate: set-resources replaced only the
+    memory)."""
+    from damper_analysis import resources
+    from damper_analysis.scene import load_scene
+
+    workdir = tmp_path / "retry"
+    _tiny_config(workdir, liggghts_mpi=1)
+    target = "results/runs/number/n6/reference/seed1/metrics.json"
+    _snakemake(workdir, target, "--profile", str(ROOT / "profiles" / "slurm"), "--workflow-profile", "none",
+               "--slurm-status-command", "squeue", "--slurm-init-seconds-before-status-checks", "5",
+               "--slurm-keep-successful-logs", "--set-resources", "run_case:mem_mb=300*2**(attempt-1)", timeout=240)
+    assert (workdir / target).exists()
+    attempts = [job for _, job in _slurm_job_list(workdir)]
+    assert len(attempts) >= 2, attempts  # retries: 2 allows up to three
+    minutes = resources.run_minutes(load_scene(workdir / "results/scenes/number/n6/seed1.yaml"), "reference")
+    for i, job in enumerate(attempts):
+        assert (job["mem_mb"], job["minutes"]) == (300 * 2**i, minutes * 2**i), attempts
+    for job in attempts[:-1]:
+        assert "exceeded memory limit" in job["log"].read_text(), job
+    assert attempts[-1]["state"] == "COMPLETED", attempts
