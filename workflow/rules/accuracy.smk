@@ -29,8 +29,8 @@ rule accuracy_table:
             category="9. Accuracy versus cost",
         ),
     params:
-        converged=ACC.get("converged", "").split("/"),
-        paper_case=(ACC.get("paper_case") or "/").split("/"),
+        converged=accuracy_case("converged"),
+        paper_case=accuracy_case("paper_case"),
         reference=REFERENCE,
         targets=ACC.get("targets", [0.01, 0.05]),
         labels={s: {c: case.label for c, case in st.cases.items()} for s, st in ACC_STUDIES.items()},

@@ -142,6 +142,12 @@ def calibration_files():
     return [f"results/calibration/{s}.yaml" for s in STUDIES if calibrated(s)]
 
 
+def accuracy_case(key):
+    """[study, case] of accuracy.converged or accuracy.paper_case ([None, None] if unset)."""
+    value = ACC.get(key)
+    return value.split("/", 1) if value else [None, None]
+
+
 def accuracy_benchmarks():
     """The benchmark file (wall-clock) of every run of the accuracy study."""
     return [
