@@ -4,15 +4,28 @@
 # Every case must show: no NaN, no particle outside the box, max overlap / radius below
 # `max_overlap_ratio`, total energy never above E0 + work input (+ tolerance), and the
 # energy-balance residual below `balance_tolerance` of E0 + work input.
+# `engines` (default all three) are the engines a case runs on. `per_engine: {engine: ...}`
+# (in defaults and in a case, merged key by key, the case's winning) replaces
+# max_overlap_ratio / balance_tolerance on that engine, and its `ci` is merged over the
+# case's `ci` for that engine's test run (a slow engine's shorter run).
 base_scene: config/scenes/baseline.yaml
 defaults:
   max_overlap_ratio: 0.05   # 5 % of the radius: beyond that Hertz's small-strain theory no longer holds
   balance_tolerance: 1.0e-3 # the reference solver's tallies are exact to O(dt^2)
   ci: {numerics.duration: 0.03, numerics.settling_time: 0.05}
+  per_engine:
+    # YADE's residual is its O(dt) tally error (Law2 counts dissipation with the velocity
+    # half a step before the kick; stored energies use half-step velocities): measured up to
+    # 1.25 % of E0 + work input in the ci runs at 0.1 of the critical step (violent forcing,
+    # 72 % of it dissipated), 0.69 % at half that step. Dissipation never exceeds E0 + work.
+    yade: {balance_tolerance: 3.0e-2}
+    # LIGGGHTS closes its contact dissipation from the balance: its residual proves nothing
+    # (tests use violations(balance=False)); the energy-excess check keeps the defaults.
 cases:
   ceramic_small_stiff:
     why: "the stiffest and lightest spheres (ceramic, 4 mm) set the smallest critical step"
     overrides: {particles.material: ceramic}
+    per_engine: {yade: {ci: {numerics.settling_time: 0.02}}}  # YADE ~3x LIGGGHTS per step: a 20 ms settling
   polyacrylic_soft:
     why: "the softest material, the largest overlaps"
     overrides: {particles.material: polyacrylic_resin}
@@ -32,6 +45,7 @@ cases:
           - {material: ceramic, diameter: 0.004, count: 20}
           - {material: lead, diameter: 0.004, count: 20}
           - {material: polyacrylic_resin, diameter: 0.004, count: 20}
+    per_engine: {yade: {ci: {numerics.settling_time: 0.02}}}  # YADE ~3x LIGGGHTS per step: a 20 ms settling
   violent_forcing_20g:
     why: "prescribed box motion of 20 g acceleration amplitude (A = 12.4 mm at 20 Hz)"
     overrides:
@@ -40,9 +54,11 @@ cases:
                                initial_displacement: null}}
       effects: {damper: false}
     ci: {numerics.duration: 0.03, numerics.settling_time: 0.05}
+    per_engine: {yade: {ci: {numerics.settling_time: 0.02}}}  # YADE ~3x LIGGGHTS per step: a 20 ms settling
   large_amplitude:
     why: "15 mm release, three times the baseline (peak box speed 0.95 m/s)"
     overrides: {container.excitation.initial_displacement: 0.012}
+    per_engine: {yade: {ci: {numerics.settling_time: 0.02}}}  # YADE ~3x LIGGGHTS per step: a 20 ms settling
   dense_fill:
     why: "400 spheres, 58 % of the box volume, near the lattice limit: sustained contacts"
     overrides: {particles.count: 400}
@@ -62,3 +78,6 @@ cases:
     overrides: {numerics.duration: 0.5}
     ci: {numerics.duration: 0.2}
     balance_tolerance: 1.0e-4
+    # nothing dissipates: YADE's residual is its half-step sampling of kinetic against
+    # contact energy, 8.3e-4 (excess 5.9e-4) at 0.1 of the critical step, 6.0e-4 (1.9e-4) at 0.05
+    per_engine: {yade: {balance_tolerance: 2.0e-3, ci: {numerics.duration: 0.1}}}  # one box period on YADE

@@ -4,12 +4,13 @@ A run is stable when it has no NaN, no particle left the box, the largest overla
 below a stated fraction of the radius, the stored energy never exceeds the initial energy
 plus the work put in (by more than the balance tolerance), and the energy-balance residual
 stays within tolerance. The tests (tests/stability) run the shortened `ci` variant; the
-pipeline's stability target runs the full cases.
+pipeline's stability target runs the full cases. `per_engine` holds what differs on one
+engine: its tolerances where its tallies are not exact, a shorter `ci` on a slow engine.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
@@ -20,6 +21,8 @@ from .scene import Scene, deep_merge, load_scene
 from .trace import Trace
 
 STUDY = REPO_ROOT / "config" / "studies" / "stability.yaml"
+ENGINES = ("reference", "liggghts", "yade")
+PER_ENGINE_KEYS = ("max_overlap_ratio", "balance_tolerance", "ci")
 
 
 @dataclass(frozen=True)
@@ -31,11 +34,34 @@ class StabilityCase:
     ci_overrides: dict
     max_overlap_ratio: float
     balance_tolerance: float
-    engines: tuple[str, ...] = field(default=("reference", "liggghts", "yade"))
+    engines: tuple[str, ...] = field(default=ENGINES)
+    per_engine: dict = field(default_factory=dict)
 
-    def scene(self, ci: bool = True) -> Scene:
-        extra = deep_merge(self.overrides, self.ci_overrides) if ci else self.overrides
+    def scene(self, ci: bool = True, engine: str | None = None) -> Scene:
+        """The case's scene: full, or the `ci` variant (with the engine's own `ci` over it)."""
+        extra = self.overrides
+        if ci:
+            extra = deep_merge(extra, self.ci_overrides)
+            extra = deep_merge(extra, self.per_engine.get(engine, {}).get("ci", {}))
         return load_scene(self.scene_path, extra)
+
+    def for_engine(self, engine: str) -> "StabilityCase":
+        """The case with the engine's tolerances (its `per_engine` entry) in place."""
+        own = {k: v for k, v in self.per_engine.get(engine, {}).items() if k != "ci"}
+        return replace(self, **own)
+
+
+def _per_engine(name: str, defaults: dict, case: dict) -> dict:
+    """The case's per-engine entries over the defaults' (merged key by key), checked."""
+    out = deep_merge(defaults, case)
+    for engine, entry in out.items():
+        if engine not in ENGINES:
+            raise ValueError(f"stability case {name}: per_engine names engine {engine!r}; allowed: {list(ENGINES)}")
+        unknown = set(entry) - set(PER_ENGINE_KEYS)
+        if unknown:
+            raise ValueError(f"stability case {name}: per_engine.{engine} has {sorted(unknown)}; "
+                             f"allowed: {list(PER_ENGINE_KEYS)}")
+    return out
 
 
 def load_cases(path: Path = STUDY) -> list[StabilityCase]:
@@ -51,7 +77,8 @@ def load_cases(path: Path = STUDY) -> list[StabilityCase]:
             ci_overrides=c.get("ci", d["ci"]),
             max_overlap_ratio=c.get("max_overlap_ratio", d["max_overlap_ratio"]),
             balance_tolerance=c.get("balance_tolerance", d["balance_tolerance"]),
-            engines=tuple(c.get("engines", ("reference", "liggghts", "yade"))),
+            engines=tuple(c.get("engines", ENGINES)),
+            per_engine=_per_engine(name, d.get("per_engine", {}), c.get("per_engine", {})),
         ))
     return out
 

@@ -60,6 +60,29 @@ def sidecar(scene: Scene, *, engine: str, version: str, dt: float, steps: int,
     }
 
 
+# A run that blew up but finished shows it as stored energy above what it held at the
+# release plus what was put in. 1 % of that is the reference solver's own guard, and ten
+# times the largest excess a stable run shows on LIGGGHTS or YADE (< 0.1 %: stored
+# energies sampled with half-step velocities).
+ENERGY_GROWTH_TOLERANCE = 0.01
+
+
+def energy_growth(trace: Trace) -> str | None:
+    """Where the stored energy first exceeds E(0) + work input by more than
+    ENERGY_GROWTH_TOLERANCE of max(|E(0)|, |work input|), as a message; None if it never does."""
+    e = trace.mechanical_energy()
+    work = trace.table["e_input"].to_numpy() if trace.has("e_input") else 0.0 * e
+    scale = max(abs(e[0]), float(abs(work).max()))
+    excess = e - e[0] - work
+    over = excess > ENERGY_GROWTH_TOLERANCE * scale
+    if not over.any():
+        return None
+    k = int(over.argmax())
+    return (f"energy growth at t = {trace.table['t'].iloc[k]:.6g} s: stored energy {e[k]:.6g} J exceeds "
+            f"E(0) + work input = {e[0] + work[k]:.6g} J by more than {ENERGY_GROWTH_TOLERANCE:.0%}; "
+            f"dt = {trace.meta.get('dt', float('nan')):.3g} s is too large")
+
+
 def clear_result(outdir: Path) -> None:
     """Remove a previous run's trace, so a failed rerun cannot leave it looking current."""
     from ..trace import SIDECAR, TABLE

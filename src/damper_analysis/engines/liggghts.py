@@ -50,7 +50,7 @@ from ..scene import Scene
 from ..stl import write_box_stl
 from ..timestep import pair, stable_derived
 from ..trace import Trace, write_trace
-from .base import Engine, EngineError, Progress, clear_result, sidecar
+from .base import Engine, EngineError, Progress, clear_result, energy_growth, sidecar
 from .process import engine_environment, run_logged
 
 DECK = "in.liggghts"
@@ -60,6 +60,7 @@ ROWS = "rows.txt"
 CONTACTS_PP = "contacts_pp.dump"
 CONTACTS_PW = "contacts_pw.dump"
 FINAL = "final_particles.dump"
+OVERLAP = "overlap_max.histo"
 LOG = "liggghts.log"
 POST = "post"
 
@@ -69,7 +70,19 @@ ERROR_MARKERS = ("ERROR",)
 # Rayleigh time; at least 10 steps per Hertz contact).
 RAYLEIGH_FRACTION = 0.2
 HERTZ_FRACTION = 0.1
-OPTIONS = {"mpi", "dump", "dump_interval", "static_mesh", "timeout"}
+# Option max_overlap: the largest overlap is looked for every k steps, k giving at least
+# this many samples per (shortest) Hertz contact: the peak of a half-sine pulse is then
+# missed by at most 1 - cos(pi / 20) = 1.2 %. Each look re-evaluates the contacts (about
+# 2/3 of a step's cost), hence an option, not the default.
+OVERLAP_SAMPLES_PER_CONTACT = 10
+OPTIONS = {"mpi", "dump", "dump_interval", "static_mesh", "timeout", "max_overlap"}
+# LIGGGHTS errors that only a blow-up causes: the simulation domain holds the container
+# over 1.5 x the reach of its initial energy (_domain), plus a margin.
+BLOW_UP_ERRORS = {
+    "Lost atoms": "escape: particles left the simulation domain around the container",
+    "Mesh elements have been lost": "energy growth: the container swung out of the simulation domain, "
+                                    "beyond 1.5 x the reach of its initial energy",
+}
 
 
 # --- the scene as LIGGGHTS sees it ---------------------------------------------------------
@@ -196,8 +209,16 @@ def write_data(path: Path, scene: Scene, pk: Packing, margin: float) -> Path:
     return path
 
 
+def overlap_every(scene: Scene, out_every: int) -> int:
+    """Steps between looks for the largest overlap: the largest divisor of the row interval
+    (fix ave/histo needs one) that still gives OVERLAP_SAMPLES_PER_CONTACT per contact."""
+    d = stable_derived(scene)
+    target = max(1, int(d.contact_time / (OVERLAP_SAMPLES_PER_CONTACT * d.timestep)))
+    return max(k for k in range(1, min(target, out_every) + 1) if out_every % k == 0)
+
+
 def deck_context(scene: Scene, *, dump: bool = False, dump_interval: float | None = None,
-                 static_mesh: bool = False) -> dict:
+                 static_mesh: bool = False, max_overlap: bool = False) -> dict:
     """Everything the deck templates use; a value missing here is a RenderError."""
     d = stable_derived(scene)
     pk = pack(scene)
@@ -238,6 +259,7 @@ def deck_context(scene: Scene, *, dump: bool = False, dump_interval: float | Non
         "contact_columns": 3 + (3 if fx.friction else 0) + 1,
         "static_mesh": static_mesh,
         "dump": None,
+        "overlap": None,
     }
     if fx.friction:
         ctx["friction"] = _pair_matrix(scene, scene.contact.friction.particle_particle,
@@ -259,6 +281,10 @@ def deck_context(scene: Scene, *, dump: bool = False, dump_interval: float | Non
     elif scene.box_motion == "harmonic":
         box.update(amplitude=ex.amplitude, period=1.0 / ex.frequency, omega=2 * math.pi * ex.frequency)
     ctx["box"] = box
+    if max_overlap:
+        every = overlap_every(scene, out_every)
+        ctx["overlap"] = {"every": every, "file": OVERLAP,
+                          "per_contact": round(d.contact_time / (every * d.timestep), 1)}
     if dump:
         every = out_every if dump_interval is None else max(1, round(dump_interval / d.timestep))
         ctx["dump"] = {"every": every, "particles": f"{POST}/particles_*.vtk", "mesh": f"{POST}/container_*.stl"}
@@ -309,6 +335,17 @@ def read_local_dump(path: Path) -> dict[int, np.ndarray]:
             i = j + 1 + n
         else:
             i += 1
+    return out
+
+
+def read_overlap_max(path: Path) -> dict[int, float]:
+    """The overlap file of fix ave/histo (overlap.j2) as {row step: largest overlap delta
+    in the window ending there, m}; a window without contacts gives 0."""
+    out: dict[int, float] = {}
+    for line in path.read_text().splitlines():
+        fields = line.split()
+        if len(fields) == 6 and not line.startswith("#"):  # step bins count missing min max
+            out[int(fields[0])] = max(float(fields[5]), 0.0)
     return out
 
 
@@ -393,8 +430,9 @@ def _escaped(scene: Scene, final: Path, box_x: float) -> int:
     return int(np.count_nonzero(~inside))
 
 
-def build_trace(scene: Scene, outdir: Path, dt: float) -> tuple[pd.DataFrame, dict]:
-    """The standard table from the deck's rows and contact dumps, and the run's checks."""
+def build_trace(scene: Scene, outdir: Path, dt: float, max_overlap: bool = False) -> tuple[pd.DataFrame, dict]:
+    """The standard table from the deck's rows and contact dumps, and the run's checks
+    (with max_overlap, the max_overlap_ratio column from the deck's overlap file)."""
     outdir = Path(outdir)
     rows = read_rows(outdir / ROWS)
     if not np.all(np.isfinite(rows.to_numpy())):
@@ -429,6 +467,13 @@ def build_trace(scene: Scene, outdir: Path, dt: float) -> tuple[pd.DataFrame, di
     if fx.gravity:
         table["e_part_pot"] = rows["e_part_pot"]
     table["e_contact"] = e_contact
+    if max_overlap:
+        # delta over the smallest radius: exact for one size, an upper bound otherwise
+        # (min(r_i, r_j) >= the smallest); the row's own dump (exact pair radii) as well,
+        # and alone at the release, where no window ends
+        window = read_overlap_max(outdir / OVERLAP)
+        r_min = float(pk.radius.min())
+        table["max_overlap_ratio"] = np.maximum(overlap, [window.get(int(step), 0.0) / r_min for step in n])
 
     particles = rows["e_part_kin"] + rows["e_part_rot"] + e_contact
     if fx.gravity:
@@ -464,7 +509,7 @@ def build_trace(scene: Scene, outdir: Path, dt: float) -> tuple[pd.DataFrame, di
     return table, checks
 
 
-def _columns_doc(scene: Scene) -> dict:
+def _columns_doc(scene: Scene, max_overlap: bool = False) -> dict:
     fx, motion = scene.effects, scene.box_motion
     measured = ["t", "box_x", "box_v", "e_part_kin", "e_part_rot"]
     if motion == "free":
@@ -485,9 +530,16 @@ def _columns_doc(scene: Scene) -> dict:
                             "the particles - change of particle kinetic, rotational, gravitational and "
                             "contact energy (includes integration error)"},
         "absent": "e_diss_normal, e_diss_tangential, e_diss_friction, e_diss_rolling, e_diss_pp, e_diss_pw "
-                  "(LIGGGHTS-PUBLIC reports no per-mechanism dissipation), max_overlap_ratio (only sampled "
-                  "at rows: checks.max_overlap_ratio_sampled)",
+                  "(LIGGGHTS-PUBLIC reports no per-mechanism dissipation)"
+                  + ("" if max_overlap else ", max_overlap_ratio (run option max_overlap; without it only sampled "
+                                            "at rows: checks.max_overlap_ratio_sampled)"),
     }
+    if max_overlap:
+        d = stable_derived(scene)
+        every = overlap_every(scene, max(1, round(scene.numerics.output_interval / d.timestep)))
+        doc["max_overlap_ratio"] = (f"largest overlap delta seen every {every} steps since the previous row "
+                                    f"({d.contact_time / (every * d.timestep):.1f} samples per Hertz contact), over "
+                                    "the smallest particle radius (exact for one size, an upper bound otherwise)")
     if motion == "free":
         doc["balance_residual"] = ("the box's own energy balance E_box + E_spring + W_damper - W_particles_on_box "
                                    "(all measured): checks the two-way coupling, not the contacts")
@@ -521,9 +573,10 @@ class LiggghtsEngine(Engine):
         return liggghts_version()
 
     def render(self, scene: Scene, outdir: Path, *, dump: bool = False, dump_interval: float | None = None,
-               static_mesh: bool = False) -> Path:
+               static_mesh: bool = False, max_overlap: bool = False) -> Path:
         """Deck, data file and mesh into outdir; returns the deck."""
-        ctx = deck_context(scene, dump=dump, dump_interval=dump_interval, static_mesh=static_mesh)
+        ctx = deck_context(scene, dump=dump, dump_interval=dump_interval, static_mesh=static_mesh,
+                           max_overlap=max_overlap)
         return render_deck(scene, outdir, ctx)
 
     def command(self, deck: Path, mpi: int | None = None) -> list[str]:
@@ -535,18 +588,21 @@ class LiggghtsEngine(Engine):
     def run(self, scene: Scene, outdir: Path, *, progress: Progress | None = None, **options) -> Trace:
         """Render, run `liggghts -in in.liggghts` (options: mpi=N processes, dump=True for
         ParaView files in post/, dump_interval in s, timeout in s, static_mesh=True for a
-        diagnostic deck whose mesh does not follow the box), parse, write the trace."""
+        diagnostic deck whose mesh does not follow the box, max_overlap=True for the
+        max_overlap_ratio column), parse, write the trace. A run that blew up fails:
+        NaN, a particle lost or outside the container, or energy growth."""
         unknown = set(options) - OPTIONS
         if unknown:
             raise ValueError(f"liggghts options {sorted(unknown)} unknown; allowed: {sorted(OPTIONS)}")
         outdir = Path(outdir)
         outdir.mkdir(parents=True, exist_ok=True)
         clear_result(outdir)
-        for stale in (ROWS, CONTACTS_PP, CONTACTS_PW, FINAL):
+        for stale in (ROWS, CONTACTS_PP, CONTACTS_PW, FINAL, OVERLAP):
             (outdir / stale).unlink(missing_ok=True)
         d = stable_derived(scene)
+        max_overlap = bool(options.get("max_overlap"))
         deck = self.render(scene, outdir, dump=bool(options.get("dump")), dump_interval=options.get("dump_interval"),
-                           static_mesh=bool(options.get("static_mesh")))
+                           static_mesh=bool(options.get("static_mesh")), max_overlap=max_overlap)
         log = outdir / LOG
         duration = scene.numerics.duration
 
@@ -557,10 +613,17 @@ class LiggghtsEngine(Engine):
                 except ValueError:
                     pass
 
-        seconds = run_logged(self.command(deck, options.get("mpi")), cwd=outdir, log=log, markers=ERROR_MARKERS,
-                             timeout=options.get("timeout"), on_line=on_line)
         try:
-            table, checks = build_trace(scene, outdir, d.timestep)
+            seconds = run_logged(self.command(deck, options.get("mpi")), cwd=outdir, log=log, markers=ERROR_MARKERS,
+                                 timeout=options.get("timeout"), on_line=on_line)
+        except EngineError as err:
+            quoted = str(err).split("\n  log: ")[0]
+            blow_up = next((what for marker, what in BLOW_UP_ERRORS.items() if marker in quoted), None)
+            if blow_up is None:
+                raise
+            raise EngineError(f"LIGGGHTS run blew up: {blow_up}; {quoted}", log) from None
+        try:
+            table, checks = build_trace(scene, outdir, d.timestep, max_overlap)
         except (FileNotFoundError, ValueError, IndexError) as err:
             raise EngineError(f"LIGGGHTS finished but its output cannot be read: {err}", log) from None
         out_every = max(1, round(scene.numerics.output_interval / d.timestep))
@@ -568,7 +631,7 @@ class LiggghtsEngine(Engine):
         if round(table["t"].iloc[-1] / d.timestep) != expected_last:
             raise EngineError(f"LIGGGHTS output ends at t = {table['t'].iloc[-1]:g} s, before the run's end", log)
         if checks["escaped"]:
-            raise EngineError(f"{checks['escaped']} particles left the container (centre outside the walls) "
+            raise EngineError(f"escape: {checks['escaped']} particles left the container (centre outside the walls) "
                               "during the LIGGGHTS run", log)
         warnings = _warnings(log)
         if options.get("static_mesh"):
@@ -576,10 +639,13 @@ class LiggghtsEngine(Engine):
         per_step = _loop_seconds_per_step(log)
         meta = sidecar(scene, engine=self.name, version=self.version(), dt=d.timestep, steps=d.steps,
                        wall_seconds=seconds, warnings=warnings, mappings=mappings(scene),
-                       columns_doc=_columns_doc(scene), checks=checks, escaped=checks["escaped"],
+                       columns_doc=_columns_doc(scene, max_overlap), checks=checks, escaped=checks["escaped"],
                        mpi=int(options.get("mpi") or 1), settle_steps=d.settle_steps if scene.effects.settling else 0,
                        us_per_step=None if per_step is None else 1e6 * per_step,
                        files={"deck": DECK, "log": LOG, "mesh": MESH, "data": DATA})
         trace = Trace(table, meta)
+        growth = energy_growth(trace)
+        if growth:
+            raise EngineError(f"LIGGGHTS run blew up: {growth}", log)
         write_trace(outdir, trace)
         return trace

@@ -61,7 +61,7 @@ from ..render import write_rendered
 from ..scene import Scene, dump_scene
 from ..timestep import stable_derived
 from ..trace import Trace, write_trace
-from .base import Engine, EngineError, Progress, clear_result, sidecar
+from .base import Engine, EngineError, Progress, clear_result, energy_growth, sidecar
 from .process import run_logged
 
 TARGET_VERSION = "2023.02a"  # the YADE the template is written and verified for
@@ -78,6 +78,11 @@ ERROR_MARKERS = ("Error:", "FATAL ERROR", "Assertion", "Segmentation fault", "Ab
 # much as a step): at most this many steps, and at least this many updates per period.
 SDOF_MAX_STEPS = 100
 SDOF_UPDATES_PER_PERIOD = 2000
+# Option max_overlap: the largest overlap is looked for every k steps, k giving at least
+# this many samples per (shortest) Hertz contact, so the peak of a half-sine pulse is
+# missed by at most 1 - cos(pi / 20) = 1.2 %. Each look is a PyRunner call with a Python
+# loop over the wall contacts (~ a step's cost), hence an option, not the default.
+OVERLAP_SAMPLES_PER_CONTACT = 10
 
 
 def yade_executable() -> str:
@@ -181,8 +186,17 @@ def _distinct(materials: list[Material]) -> list[Material]:
     return out
 
 
-def context(scene: Scene) -> tuple[dict, dict]:
-    """The template context of a scene, and the mappings applied (for the sidecar)."""
+def overlap_plan(scene: Scene) -> dict:
+    """Steps between looks for the largest overlap (option max_overlap), and the samples
+    per Hertz contact they give."""
+    d = stable_derived(scene)
+    every = max(1, int(d.contact_time / (OVERLAP_SAMPLES_PER_CONTACT * d.timestep)))
+    return {"every": every, "per_contact": round(d.contact_time / (every * d.timestep), 1)}
+
+
+def context(scene: Scene, max_overlap: bool = False) -> tuple[dict, dict]:
+    """The template context of a scene (with max_overlap, the max_overlap_ratio column),
+    and the mappings applied (for the sidecar)."""
     if scene.effects.rolling_resistance:
         raise EngineError("the YADE adapter does not model rolling resistance (effects.rolling_resistance); "
                           "switch it off or use the reference or LIGGGHTS engine")
@@ -213,7 +227,7 @@ def context(scene: Scene) -> tuple[dict, dict]:
         wall_materials=[dict(E=E, nu=nu, density=c.wall_material.density,
                              name=f"{c.wall_material.name} seen by {m.name}") for (E, nu), m in zip(walls, mats)],
         use_masks=len(mats) > 1, gravity=GRAVITY if fx.gravity else None, settling=fx.settling,
-        betan=betan, betas=betas, friction=friction,
+        betan=betan, betas=betas, friction=friction, overlap=overlap_plan(scene) if max_overlap else None,
     )
     return ctx, mappings(scene, p, mats, walls, e, betan, betas)
 
@@ -269,10 +283,10 @@ class YadeEngine(Engine):
     def version(self) -> str:
         return yade_version()
 
-    def render(self, scene: Scene, outdir: Path) -> Path:
+    def render(self, scene: Scene, outdir: Path, max_overlap: bool = False) -> Path:
         outdir = Path(outdir)
         outdir.mkdir(parents=True, exist_ok=True)
-        return self._write(scene, outdir, context(scene)[0])
+        return self._write(scene, outdir, context(scene, max_overlap)[0])
 
     @staticmethod
     def _write(scene: Scene, outdir: Path, ctx: dict) -> Path:
@@ -280,18 +294,19 @@ class YadeEngine(Engine):
         return write_rendered("yade", "script.py.j2", ctx, outdir / SCRIPT)
 
     def run(self, scene: Scene, outdir: Path, *, progress: Progress | None = None, threads: int = 1,
-            timeout: float | None = None, **options) -> Trace:
+            timeout: float | None = None, max_overlap: bool = False, **options) -> Trace:
         """Render, run `yade -n -x script.py` (with `-j threads`), parse into the trace.
         Options: threads (OpenMP threads, default 1: -j2 is slower for ~100 spheres),
-        timeout (s)."""
+        timeout (s), max_overlap (True: the max_overlap_ratio column). A run that blew up
+        fails: NaN, a particle outside the container (checked at every row), or energy growth."""
         if options:
-            raise ValueError(f"the YADE engine takes the options threads, timeout; not {sorted(options)}")
+            raise ValueError(f"the YADE engine takes the options threads, timeout, max_overlap; not {sorted(options)}")
         outdir = Path(outdir)
         outdir.mkdir(parents=True, exist_ok=True)
         clear_result(outdir)
         for name in (RAW, FINAL):
             (outdir / name).unlink(missing_ok=True)
-        ctx, mappings = context(scene)
+        ctx, mappings = context(scene, max_overlap)
         self._write(scene, outdir, ctx)
         p = ctx["plan"]
         cmd = [yade_executable(), "-n", "-x", "-j", str(int(threads)), SCRIPT]
@@ -322,14 +337,56 @@ class YadeEngine(Engine):
             f"YADE {version} is not {TARGET_VERSION}, for which the script and its mappings were verified"]
         meta = sidecar(scene, engine=self.name, version=version, dt=p.dt, steps=p.run_steps,
                        wall_seconds=seconds, warnings=warnings, mappings=mappings,
+                       columns_doc=columns_doc(scene, ctx["overlap"]),
+                       escaped=0,  # the script stops at the first row with a particle outside the box
                        settle_steps=p.settle_steps, threads=int(threads), command=" ".join(cmd),
                        run_seconds=run_seconds, us_per_step=1e6 * run_seconds / steps)
         trace = Trace(table, meta)
+        growth = energy_growth(trace)
+        if growth:
+            raise EngineError(f"YADE run blew up: {growth}", log)
         write_trace(outdir, trace)
         return trace
 
 
 DISSIPATION = ["e_diss_damper", "e_diss_normal", "e_diss_tangential", "e_diss_friction"]
+
+
+def columns_doc(scene: Scene, overlap: dict | None) -> dict:
+    """Where each column of a YADE trace comes from, for the sidecar."""
+    fx, motion = scene.effects, scene.box_motion
+    measured = ["t", "box_x", "box_v (half a step behind box_x)",
+                "e_part_kin, e_part_rot (velocities half a step behind the positions)"]
+    if motion == "free":
+        measured.append("e_box_kin, e_spring")
+    if fx.gravity:
+        measured.append("e_part_pot")
+    measured.append("e_contact (normElastEnergy() + |F_s|^2 / (2 k_s) of the tangential springs)")
+    tallied = ["e_diss_normal = Law2 normDampDissip"]
+    if fx.friction:
+        tallied += ["e_diss_tangential = Law2 shearDampDissip", "e_diss_friction = Law2 frictionDissipation"]
+    if fx.damper and motion == "free":
+        tallied.append("e_diss_damper = work of the damper force the script applied")
+    if motion == "harmonic":
+        tallied.append("e_input = work of the walls on the fill, from the fill's x momentum")
+    doc = {
+        "measured": measured,
+        "tallied": tallied,
+        "e_diss_total": "the sum of the tallied dissipation mechanisms",
+        "balance_residual": ("a real check: every term is measured or tallied on its own, nothing is closed by "
+                             "the balance. Its size is YADE's O(dt) error: Law2 tallies dissipation with the "
+                             "velocity half a step before the kick and the stored energies are sampled with "
+                             "half-step velocities (halving the step halves it)"),
+        "escaped": "0 in a finished run: the script stops at the first row with a particle centre outside the box",
+    }
+    if overlap:
+        doc["max_overlap_ratio"] = (f"largest overlap seen every {overlap['every']} steps since the previous row "
+                                    f"({overlap['per_contact']} samples per Hertz contact): particle pairs "
+                                    "delta / (2 r1 r2 / (r1 + r2)) (utils.maxOverlapRatio; = delta / r for one size), "
+                                    "wall contacts delta / r")
+    else:
+        doc["absent"] = "max_overlap_ratio (run option max_overlap)"
+    return doc
 
 
 def parse_output(path: Path, log: Path | None = None) -> pd.DataFrame:
@@ -339,7 +396,7 @@ def parse_output(path: Path, log: Path | None = None) -> pd.DataFrame:
         raise EngineError(f"yade wrote no output table {path.name}", log)
     table = pd.read_csv(path, sep=r"\s+")
     if table.empty or not np.all(np.isfinite(table.to_numpy(dtype=float))):
-        raise EngineError(f"yade output {path.name} is empty or has non-finite values", log)
+        raise EngineError(f"yade output {path.name} is empty or has non-finite values (NaN or inf)", log)
     present = [c for c in DISSIPATION if c in table.columns]
     table["e_diss_total"] = table[present].sum(axis=1)
     return table

@@ -1,0 +1,98 @@
+"""Hard cases of config/studies/stability.yaml on LIGGGHTS and YADE (marked `engine`), the
+shortened `ci` variant with each engine's own `per_engine` entry; and an overridden unstable
+step that must fail the run on both engines instead of producing numbers.
+
+Every run asks the adapter for the max_overlap_ratio column (run option max_overlap: the
+largest overlap, looked for at least 10 times per Hertz contact) and is judged by
+damper_analysis.stability.violations: no NaN, nothing escaped, overlap below the case's
+fraction of the radius, stored energy never above E0 + work input, balance residual.
+
+What the residual means differs by engine (see each sidecar's columns_doc):
+- LIGGGHTS reports no dissipation: the adapter closes the contact dissipation from the
+  balance itself, so the residual is zero or the box's own coupling balance and proves
+  nothing about the contacts. It is not checked (violations(balance=False)); the energy
+  excess over E0 + work input still is.
+- YADE tallies every mechanism itself (Law2 normDampDissip, shearDampDissip,
+  frictionDissipation; the damper and input work in the script), so its residual is a real
+  check, bounded by its O(dt) tally error: per_engine.yade.balance_tolerance.
+
+Budget about 120 s on 2 cores. dense_fill is left out on YADE: 400 spheres in sustained
+contact cost it ~60 s even in the ci variant (LIGGGHTS: ~10 s); the pipeline's stability
+target runs it.
+"""
+
+from __future__ import annotations
+
+import shutil
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from damper_analysis.engines import EngineError
+from damper_analysis.engines.base import ENERGY_GROWTH_TOLERANCE, energy_growth
+from damper_analysis.runner import run_scene
+from damper_analysis.scene import load_scene
+from damper_analysis.stability import load_cases, violations
+from damper_analysis.timestep import stable_derived
+from damper_analysis.trace import SIDECAR, TABLE, Trace
+
+CASES = load_cases()
+ENGINES = ("liggghts", "yade")
+LEFT_OUT = {("dense_fill", "yade")}
+RUNS = [(c, e) for e in ENGINES for c in CASES if e in c.engines and (c.name, e) not in LEFT_OUT]
+
+
+def installed(engine: str):
+    return pytest.mark.skipif(shutil.which(engine) is None, reason=f"{engine} is not installed")
+
+
+@pytest.mark.engine
+@pytest.mark.parametrize("case,engine", [pytest.param(c, e, marks=installed(e), id=f"{e}-{c.name}") for c, e in RUNS])
+def test_hard_case_is_stable(case, engine, tmp_path):
+    scene = case.scene(ci=True, engine=engine)
+    trace, metrics = run_scene(scene, engine, tmp_path, max_overlap=True)
+    # every check has its input: an absent column would pass silently
+    assert trace.has("max_overlap_ratio") and trace.meta["escaped"] == 0
+    assert trace.has("e_input") == (scene.box_motion == "harmonic")
+    assert np.all(trace.table["max_overlap_ratio"] >= 0) and trace.table["max_overlap_ratio"].max() > 0
+    assert violations(trace, case.for_engine(engine), balance=engine != "liggghts") == []
+
+
+@pytest.mark.engine
+@pytest.mark.parametrize("engine", [pytest.param(e, marks=installed(e)) for e in ENGINES])
+def test_overridden_unstable_step_fails_the_run_instead_of_producing_numbers(engine, tmp_path):
+    # Ten times the stability limit, with the explicit override, the first hard case: the
+    # run must detect the blow-up (energy growth, escape or NaN) and fail naming it, keep
+    # its log, and leave no trace (a stale one from an earlier run is removed).
+    (tmp_path / TABLE).write_text("t\n0\n")
+    (tmp_path / SIDECAR).write_text("{}")
+    base = load_scene(CASES[0].scene_path, CASES[0].overrides)
+    dt = 10 * stable_derived(base).critical_step
+    scene = load_scene(CASES[0].scene_path, {**CASES[0].overrides,
+                                             "numerics": {"timestep_fraction": None, "timestep": dt,
+                                                          "allow_unstable_timestep": True,
+                                                          "duration": 0.05, "settling_time": 0.05}})
+    with pytest.raises(EngineError, match="energy growth|escape|NaN") as err:
+        run_scene(scene, engine, tmp_path, max_overlap=True)
+    assert err.value.log is not None and err.value.log.is_file()
+    assert not (tmp_path / TABLE).exists() and not (tmp_path / SIDECAR).exists()
+
+
+def _trace(e_kin: np.ndarray, e_input: np.ndarray | None = None) -> Trace:
+    table = pd.DataFrame({"t": np.arange(len(e_kin)) * 1e-3, "e_part_kin": e_kin})
+    if e_input is not None:
+        table["e_input"] = e_input
+    return Trace(table, {"dt": 1e-6})
+
+
+def test_energy_growth_is_read_from_the_trace():
+    # What the LIGGGHTS and YADE adapters check after a run that finished: stored energy
+    # above E0 + work input by more than the tolerance is a blow-up, at the first row over.
+    flat = np.full(5, 1.0)
+    assert energy_growth(_trace(flat)) is None
+    grown = flat + np.array([0, 0, 0.5, 2, 3]) * ENERGY_GROWTH_TOLERANCE
+    message = energy_growth(_trace(grown))
+    assert message is not None and message.startswith("energy growth at t = 0.003 s")
+    # the same growth paid for by work input is no blow-up
+    assert energy_growth(_trace(grown, e_input=grown - 1.0)) is None
