@@ -51,6 +51,12 @@ class StabilityCase:
         return replace(self, **own)
 
 
+def runs(cases: list[StabilityCase], engines: list[str]) -> list[tuple[str, str]]:
+    """(case, engine) of every run of the pipeline's stability target: each case on the
+    engines it lists that are among `engines`, in their order."""
+    return [(c.name, e) for c in cases for e in engines if e in c.engines]
+
+
 def _per_engine(name: str, defaults: dict, case: dict) -> dict:
     """The case's per-engine entries over the defaults' (merged key by key), checked."""
     out = deep_merge(defaults, case)
@@ -83,6 +89,43 @@ def load_cases(path: Path = STUDY) -> list[StabilityCase]:
     return out
 
 
+# Engines whose contact dissipation is closed from the balance itself (LIGGGHTS reports
+# none): their residual is zero or the box's own coupling balance, and proves nothing.
+BALANCE_CLOSED = ("liggghts",)
+
+
+def balance_checked(engine: str) -> bool:
+    """Whether an engine's energy-balance residual is a check (it tallies dissipation itself)."""
+    return engine not in BALANCE_CLOSED
+
+
+def _scale(trace: Trace) -> tuple[np.ndarray, np.ndarray, float]:
+    """Stored energy, cumulative work input, and E0 + final work input (the checks' unit)."""
+    e = trace.mechanical_energy()
+    work = trace.table["e_input"].to_numpy() if trace.has("e_input") else np.zeros(len(e))
+    return e, work, e[0] + work[-1]
+
+
+def energy_excess(trace: Trace) -> float:
+    """Largest excess of the stored energy over E0 + work input so far, / (E0 + work input)."""
+    e, work, scale = _scale(trace)
+    return float(np.max(e - e[0] - work)) / scale
+
+
+def relative_residual(trace: Trace) -> float:
+    """Largest |energy-balance residual|, / (E0 + work input)."""
+    return float(np.max(np.abs(trace.balance_residual()))) / _scale(trace)[2]
+
+
+def max_overlap(trace: Trace) -> float:
+    """Largest overlap / radius of the run (NaN if the trace has no max_overlap_ratio)."""
+    return float(np.nanmax(trace.table["max_overlap_ratio"])) if trace.has("max_overlap_ratio") else float("nan")
+
+
+def escaped(trace: Trace) -> int:
+    return int(trace.meta.get("escaped", trace.meta.get("solver_info", {}).get("escaped", 0)))
+
+
 def violations(trace: Trace, case: StabilityCase, *, balance: bool = True) -> list[str]:
     """What is wrong with a run of a hard case (empty when it is stable).
 
@@ -94,21 +137,38 @@ def violations(trace: Trace, case: StabilityCase, *, balance: bool = True) -> li
     if not np.all(np.isfinite(values)):
         cols = [c for c in tab.columns if not np.all(np.isfinite(tab[c].to_numpy(dtype=float)))]
         bad.append(f"non-finite values in {cols}")
-    escaped = trace.meta.get("escaped", trace.meta.get("solver_info", {}).get("escaped", 0))
-    if escaped:
-        bad.append(f"{escaped} particles left the container")
-    if trace.has("max_overlap_ratio"):
-        worst = float(np.nanmax(tab["max_overlap_ratio"]))
-        if worst > case.max_overlap_ratio:
-            bad.append(f"max overlap {worst:.3g} of the radius exceeds {case.max_overlap_ratio}")
-    e = trace.mechanical_energy()
-    work = tab["e_input"].to_numpy() if trace.has("e_input") else np.zeros(len(tab))
-    scale = e[0] + work[-1]
-    excess = float(np.max(e - e[0] - work)) / scale
+    if escaped(trace):
+        bad.append(f"{escaped(trace)} particles left the container")
+    worst = max_overlap(trace)
+    if worst > case.max_overlap_ratio:
+        bad.append(f"max overlap {worst:.3g} of the radius exceeds {case.max_overlap_ratio}")
+    excess = energy_excess(trace)
     if excess > case.balance_tolerance:
         bad.append(f"stored energy exceeds E0 + work input by {excess:.3g} of it (tolerance {case.balance_tolerance})")
     if balance:
-        residual = float(np.max(np.abs(trace.balance_residual()))) / scale
+        residual = relative_residual(trace)
         if residual > case.balance_tolerance:
             bad.append(f"energy-balance residual {residual:.3g} exceeds {case.balance_tolerance}")
     return bad
+
+
+def summary_row(trace: Trace, case: StabilityCase, engine: str) -> dict:
+    """One row of the stability table: the checks of a run on an engine (with that
+    engine's tolerances) and what they measured."""
+    own = case.for_engine(engine)
+    bad = violations(trace, own, balance=balance_checked(engine))
+    return {
+        "case": case.name,
+        "engine": engine,
+        "stable": not bad,
+        "violations": "; ".join(bad),
+        "max_overlap_ratio": max_overlap(trace),
+        "max_overlap_limit": own.max_overlap_ratio,
+        "energy_excess": energy_excess(trace),
+        "balance_residual": relative_residual(trace),
+        "balance_checked": balance_checked(engine),
+        "tolerance": own.balance_tolerance,
+        "escaped": escaped(trace),
+        "steps": trace.meta.get("steps"),
+        "wall_seconds": trace.meta.get("wall_seconds"),
+    }

@@ -33,7 +33,7 @@ from damper_analysis.engines import EngineError
 from damper_analysis.engines.base import ENERGY_GROWTH_TOLERANCE, energy_growth
 from damper_analysis.runner import run_scene
 from damper_analysis.scene import load_scene
-from damper_analysis.stability import load_cases, violations
+from damper_analysis.stability import balance_checked, load_cases, violations
 from damper_analysis.timestep import stable_derived
 from damper_analysis.trace import SIDECAR, TABLE, Trace
 
@@ -56,7 +56,7 @@ def test_hard_case_is_stable(case, engine, tmp_path):
     assert trace.has("max_overlap_ratio") and trace.meta["escaped"] == 0
     assert trace.has("e_input") == (scene.box_motion == "harmonic")
     assert np.all(trace.table["max_overlap_ratio"] >= 0) and trace.table["max_overlap_ratio"].max() > 0
-    assert violations(trace, case.for_engine(engine), balance=engine != "liggghts") == []
+    assert violations(trace, case.for_engine(engine), balance=balance_checked(engine)) == []
 
 
 @pytest.mark.engine

@@ -1,1 +1,76 @@
-# The hard cases of config/studies/stability.yaml on every engine (target `stability`).
+# The hard cases of config/studies/stability.yaml on every engine (target `stability`,
+# not part of `rule all`): snakemake --profile profiles/default stability
+# Each case runs in full (case.scene(ci=False), not the tests' shortened variant) on every
+# engine it lists that is also in `stability.engines`. A run writes
+# results/stability/{case}/{engine}/ (scene.yaml, the engine's inputs, raw output and log,
+# trace + metrics) through damper_analysis.runner; LIGGGHTS and YADE are asked for the
+# max_overlap_ratio column (run option max_overlap; the reference always reports it). A run
+# that blew up fails its job, its log naming the blow-up; the checks of the finished runs
+# (stability.violations, with each engine's per_engine tolerances) become
+# results/summary/stability.csv.
+from damper_analysis import stability as stability_study
+
+STAB = config.get("stability") or {}
+STAB_STUDY = locate(STAB["study"]) if STAB else None
+STAB_CASES = {c.name: c for c in stability_study.load_cases(STAB_STUDY)} if STAB else {}
+STAB_RUNS = stability_study.runs(list(STAB_CASES.values()), STAB.get("engines", []))
+STAB_RUN = "results/stability/{case}/{engine}"
+
+
+rule run_stability_case:
+    output:
+        trace=f"{STAB_RUN}/trace.csv",
+        sidecar=f"{STAB_RUN}/trace.json",
+        metrics=f"{STAB_RUN}/metrics.json",
+    params:
+        study=STAB_STUDY,
+        # the resolved scene's digest: a run reruns when its own scene changes, not when
+        # another case or a tolerance is edited in the study file
+        scene_hash=lambda w: STAB_CASES[w.case].scene(ci=False).digest(),
+        options=lambda w: {**engine_options(w), **({} if w.engine == "reference" else {"max_overlap": True})},
+        rundir=lambda w, output: os.path.dirname(output.trace),
+    log:
+        f"{STAB_RUN}/run.log",
+    benchmark:
+        "results/benchmarks/run_stability_case/{case}/{engine}.tsv"
+    wildcard_constraints:
+        case="|".join(STAB_CASES) or "(?!)",
+        engine="|".join(STAB.get("engines", [])) or "(?!)",
+    threads: engine_threads
+    resources:
+        tasks=mpi_tasks,
+        cpus_per_task=cpus_per_task,
+        mpi=mpi_launcher,
+    conda:
+        "../envs/damper.yaml"
+    script:
+        "../scripts/stability_run.py"
+
+
+rule stability_table:
+    input:
+        study=STAB_STUDY or [],
+        traces=[f"results/stability/{c}/{e}/trace.csv" for c, e in STAB_RUNS],
+        sidecars=[f"results/stability/{c}/{e}/trace.json" for c, e in STAB_RUNS],
+    output:
+        table=report(
+            "results/summary/stability.csv",
+            caption="../report/stability.rst",
+            category="8. Stability",
+        ),
+    params:
+        runs=STAB_RUNS,
+    log:
+        "logs/stability_table.log",
+    localrule: True
+    conda:
+        "../envs/damper.yaml"
+    script:
+        "../scripts/stability_table.py"
+
+
+rule stability:
+    input:
+        rules.stability_table.output,
+    default_target: False
+    localrule: True

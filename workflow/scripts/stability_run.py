@@ -1,0 +1,33 @@
+"""Run one hard case of the stability study in full on one engine
+(damper_analysis.runner): trace + metrics in the run directory. A blow-up fails the job,
+its message (naming the engine's log) in this rule's log and on the terminal; no trace
+is written then."""
+import os
+import sys
+
+sys.stdout = sys.stderr = open(snakemake.log[0], "w", buffering=1)  # noqa: F821
+
+sm = snakemake  # noqa: F821
+# Numba's threads: no more than the cores this job was given.
+os.environ.setdefault("NUMBA_NUM_THREADS", str(sm.threads))
+if "SLURM_JOB_ID" in os.environ and int(sm.params.options.get("mpi") or 1) > 1:
+    # as in run_case.py: OpenMPI without its Slurm support inside a job step
+    os.environ.setdefault("OMPI_MCA_ras", "^slurm")
+    os.environ.setdefault("OMPI_MCA_plm", "^slurm")
+
+from damper_analysis.engines import EngineError  # noqa: E402
+from damper_analysis.runner import run_scene  # noqa: E402
+from damper_analysis.scene import SceneError  # noqa: E402
+from damper_analysis.stability import load_cases  # noqa: E402
+
+case = {c.name: c for c in load_cases(sm.params.study)}[sm.wildcards.case]
+engine = sm.wildcards.engine
+try:
+    trace, _ = run_scene(case.scene(ci=False), engine, sm.params.rundir, **sm.params.options)
+except (EngineError, SceneError) as err:
+    message = f"stability case {case.name} on {engine} in {sm.params.rundir} failed: {err}"
+    print(message)
+    print(message, file=sys.__stderr__)
+    raise SystemExit(1)
+print(f"{case.name} on {engine}: {trace.meta['steps']} steps of {trace.meta['dt']:.3e} s "
+      f"in {trace.meta['wall_seconds']:.1f} s")

@@ -1,0 +1,22 @@
+"""results/summary/stability.csv: one row per hard case x engine, the checks of
+damper_analysis.stability (violations empty = stable) with what they measured."""
+import os
+import sys
+
+sys.stdout = sys.stderr = open(snakemake.log[0], "w", buffering=1)  # noqa: F821
+
+import pandas as pd  # noqa: E402
+
+from damper_analysis.stability import load_cases, summary_row  # noqa: E402
+from damper_analysis.trace import read_trace  # noqa: E402
+
+sm = snakemake  # noqa: F821
+cases = {c.name: c for c in load_cases(sm.input.study)}
+# the runs in input order: input.traces[k] is the trace of params.runs[k]
+rows = [summary_row(read_trace(os.path.dirname(path)), cases[name], engine)
+        for path, (name, engine) in zip(sm.input.traces, sm.params.runs)]
+table = pd.DataFrame(rows)
+table.to_csv(sm.output.table, index=False)
+print(table.to_string())
+unstable = table[~table["stable"]] if len(table) else table
+print(f"{len(unstable)} of {len(table)} runs violate a stability check")
