@@ -15,9 +15,9 @@ skip_unavailable_engines: false
 # Packing seeds: every case runs once per seed on every engine. DEM packings are chaotic,
 # so the spread over seeds is the yardstick of every comparison.
 seeds: [1, 2, 3]
-# A slow engine may run only the first N seeds. YADE costs ~35x the reference per step:
-# on one seed it takes ~50 min of the default run on 2 cores instead of ~2.5 h; its
-# agreement is then judged against the reference's seed spread.
+# A slow engine may run only the first N seeds. YADE costs about twice the reference's CPU
+# time per run (results/accuracy/table.csv) and ~3x LIGGGHTS'; one seed keeps the default
+# run short, and its agreement is then judged against the reference's seed spread.
 engine_seeds:
   yade: 1
 
