@@ -72,6 +72,9 @@ cases:
     why: "a time step at 0.9 of the stability limit"
     overrides: {numerics.timestep_fraction: 0.9}
     balance_tolerance: 2.0e-2  # accurate to O(dt^2) only: few steps per contact at 0.9
+    # YADE's O(dt) tally error at 9x the step of the other cases (4 steps per contact):
+    # 9 x the 1.7 % of the dissipated energy at 0.1 = 15 %; measured 10.8 % of E0 (full run)
+    per_engine: {yade: {balance_tolerance: 0.15}}
   long_conservative:
     why: "e = 1, mu = 0, no damper over a long run; energy drift must stay bounded"
     scene: config/scenes/conservative.yaml
@@ -79,5 +82,6 @@ cases:
     ci: {numerics.duration: 0.2}
     balance_tolerance: 1.0e-4
     # nothing dissipates: YADE's residual is its half-step sampling of kinetic against
-    # contact energy, 8.3e-4 (excess 5.9e-4) at 0.1 of the critical step, 6.0e-4 (1.9e-4) at 0.05
+    # contact energy, 8.3e-4 (excess 5.9e-4) at 0.1 of the critical step, 6.0e-4 (1.9e-4) at 0.05,
+    # over the 0.2 s ci run; the full 0.5 s run reaches 2.6e-3 (the reference 6.2e-4 against 1e-4)
     per_engine: {yade: {balance_tolerance: 2.0e-3, ci: {numerics.duration: 0.1}}}  # one box period on YADE
