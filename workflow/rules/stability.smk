@@ -37,10 +37,18 @@ rule run_stability_case:
         case="|".join(STAB_CASES) or "(?!)",
         engine="|".join(STAB.get("engines", [])) or "(?!)",
     threads: engine_threads
+    # cluster resources as run_case's (common.smk "Cluster resources"), from the full
+    # scene; LIGGGHTS' and YADE's max_overlap looks cost up to a step each: twice the time
+    group: run_group
     resources:
-        tasks=mpi_tasks,
+        tasks=slurm_tasks,
         cpus_per_task=cpus_per_task,
         mpi=mpi_launcher,
+        runtime=lambda w, attempt: (1 if w.engine == "reference" else 2)
+        * cluster_resources.run_minutes(STAB_CASES[w.case].scene(ci=False), w.engine, attempt, ranks=mpi_tasks(w)),
+        mem_mb=lambda w, attempt: cluster_resources.run_mem_mb(
+            STAB_CASES[w.case].scene(ci=False), w.engine, attempt, ranks=mpi_tasks(w)
+        ),
     conda:
         "../envs/damper.yaml"
     script:
