@@ -442,7 +442,7 @@ def build_trace(scene: Scene, outdir: Path, dt: float, max_overlap: bool = False
     lost = rows["n_particles"].to_numpy() != pack(scene).n
     if lost.any():
         first = rows[lost].iloc[0]
-        raise EngineError(f"LIGGGHTS lost particles: {int(first['n_particles'])} of {pack(scene).n} left at "
+        raise EngineError(f"escape: LIGGGHTS lost particles: {int(first['n_particles'])} of {pack(scene).n} left at "
                           f"t = {first['t']:g} s (outside the simulation domain)", outdir / LOG)
     n = rows["step_now"].to_numpy()
     # the running means must be over steps 0..n: mean of the step numbers = n / 2
