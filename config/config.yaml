@@ -21,11 +21,19 @@ seeds: [1, 2, 3]
 engine_seeds:
   yade: 1
 
-# Scene overrides applied to every case after the study's own (dotted keys).
-# Assumption: a step of 0.2 of the critical step (eq. 8 with the tangential mode), about
-# 30 % of the Rayleigh time and ~20 steps per Hertz contact, within the usual 10-40 %-of-
-# Rayleigh range of DEM practice; it halves the cost of the scene default (0.1).
+# Scene overrides applied to every case before the study's own (dotted keys).
+# The numerical setting is measured, not assumed: the cheapest setting of the accuracy
+# study (results/accuracy/recommended.yaml, `all_engines`) that holds 5 % on every engine,
+# contact softening E x 0.1 with a step of 0.2 of the (softened) critical step. Against
+# each engine's finest setting (stiff, 0.1) the energy dissipated in the first 3 periods
+# differs by -0.12 +/- 0.19 % (reference), -0.40 +/- 0.31 % (LIGGGHTS), +0.34 +/- 0.07 %
+# (YADE), 2 standard errors; the decay time by -1.6 +/- 8.6 %, -1.4 +/- 1.6 %, +3.3 +/- 0.5 %,
+# where the reference's error is below its seed spread (8.7 %) and so not resolved.
+# It costs 5.0x fewer steps than the finest setting (2.5x fewer than stiff at 0.2).
+# E x 0.01 is cheaper still but left out: lead would reach 5.3 % of its radius in overlap
+# at the expected impact speed, beyond the 5 % where Hertz's small-strain law holds.
 overrides:
+  stiffness_scale: 0.1
   numerics.timestep_fraction: 0.2
 
 # Options handed to the engine adapter's run() per engine (threads of a job = mpi or threads).

@@ -24,7 +24,7 @@ from pathlib import Path
 
 import yaml
 
-from .studies import compose
+from .studies import case_scene, compose
 
 
 @dataclass
@@ -97,11 +97,10 @@ def evaluate_case(base: Path, overrides: dict, parameter: str, value: float, see
                   workdir: Path, threshold: float | None, tag: str) -> Evaluation:
     """Mean decay time of one case at one parameter value over seeds (one run per seed)."""
     from .runner import run_scene
-    from .scene import load_scene
 
     times = []
     for seed in seeds:
-        scene = load_scene(base, compose(overrides, {"particles.seed": int(seed), parameter: value}))
+        scene = case_scene(base, compose(overrides, {"particles.seed": int(seed), parameter: value}))
         _, m = run_scene(scene, engine, workdir / f"{tag}_seed{seed}", threshold=threshold)
         times.append(float(m["decay_time"]))
     finite = [t for t in times if math.isfinite(t)]
@@ -114,9 +113,8 @@ def capped_duration(base: str | Path, overrides: dict, longest: float) -> dict:
     that has not decayed by then counts as slower than the target (T = +inf), which is all
     the bracketing needs; a run that decays is identical to the full-length one up to its
     decay time (same step, same start), so its decay time is the same."""
-    from .scene import load_scene
 
-    duration = load_scene(base, overrides).numerics.duration
+    duration = case_scene(base, overrides).numerics.duration
     return compose(overrides, {"numerics.duration": longest}) if longest < duration else overrides
 
 

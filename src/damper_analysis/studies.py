@@ -182,7 +182,17 @@ def case_overrides(case: Case, seed: int, extra: dict | None = None, calibrated:
 def resolve_case(study: Study, case: str, seed: int, extra: dict | None = None,
                  calibrated: dict | None = None) -> Scene:
     """The validated scene of one case at one seed (raises SceneError naming the field)."""
-    return load_scene(study.base, case_overrides(study.case(case), seed, extra, calibrated))
+    return case_scene(study.base, case_overrides(study.case(case), seed, extra, calibrated))
+
+
+def case_scene(base: str | Path, overrides: dict | None = None) -> Scene:
+    """The validated scene of a base scene with override layers (as `compose` makes
+    them), the softening transform (`stiffness_scale`) applied last."""
+    from .softening import KEY, softened
+
+    layers = compose(overrides)
+    scale = layers.pop(KEY, 1.0)  # a transform of the materials, not a scene field
+    return softened(load_scene(base, layers), scale)
 
 
 def read_calibration(path: str | Path) -> dict[str, Any]:
@@ -199,12 +209,8 @@ def write_resolved_scene(base: str | Path, overrides: dict, out: str | Path, *,
     from .scene import dump_scene
     from .timestep import stable_derived
 
-    from .softening import KEY as SOFTENING, softened
-
     extra = read_calibration(calibration) if calibration else None
-    layers = compose(overrides, extra)
-    scale = layers.pop(SOFTENING, 1.0)  # a transform of the materials, not a scene field
-    scene = softened(load_scene(base, layers), scale)
+    scene = case_scene(base, compose(overrides, extra))
     stable_derived(scene)  # refuse an unstable step here, before any engine starts
     out = Path(out)
     out.parent.mkdir(parents=True, exist_ok=True)

@@ -315,7 +315,7 @@ def calibration_scene(wildcards, input):
     overrides = fit_overrides(wildcards)
     if CAL.get("duration_factor"):
         overrides = calibration_lib.capped_duration(input.base, overrides, CAL["duration_factor"] * s.target)
-    return load_scene(input.base, overrides)
+    return study_tables.case_scene(input.base, overrides)
 
 
 def calibration_runtime(wildcards, input, attempt):
