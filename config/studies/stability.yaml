@@ -65,7 +65,11 @@ cases:
     ci: {numerics.duration: 0.01, numerics.settling_time: 0.03}
   ten_thousand:
     why: "10,000 spheres in a larger box (fill 10 %), the neighbour search at scale"
-    overrides: {particles.count: 10000, container.inner_size: [0.15, 0.12, 0.12], container.mass: 1.0, container.stiffness: 4000.0, container.damper: 0.6}
+    # The full run: the settling (0.15 s, the fall through the box, every sphere landing)
+    # and 0.05 s of free decay, 670k steps at ~4 ms, about 45 min on one core; the
+    # baseline's 1.5 s would take over 6 h and show nothing new about stability.
+    overrides: {particles.count: 10000, container.inner_size: [0.15, 0.12, 0.12], container.mass: 1.0, container.stiffness: 4000.0, container.damper: 0.6,
+                numerics.duration: 0.05}
     ci: {numerics.duration: 0.002, numerics.settling_time: 0.002}
     engines: [reference]
   step_near_limit:
