@@ -26,9 +26,10 @@ engine_seeds:
 # study (results/accuracy/recommended.yaml, `all_engines`) that holds 5 % on every engine,
 # contact softening E x 0.1 with a step of 0.2 of the (softened) critical step. Against
 # each engine's finest setting (stiff, 0.1) the energy dissipated in the first 3 periods
-# differs by -0.12 +/- 0.19 % (reference), -0.40 +/- 0.31 % (LIGGGHTS), +0.34 +/- 0.07 %
-# (YADE), 2 standard errors; the decay time by -1.6 +/- 8.6 %, -1.4 +/- 1.6 %, +3.3 +/- 0.5 %,
-# where the reference's error is below its seed spread (8.7 %) and so not resolved.
+# differs by -0.12 +/- 0.38 % (reference), -0.40 +/- 0.63 % (LIGGGHTS), +0.34 +/- 0.14 %
+# (YADE), 2 standard errors over the seeds; the decay time by -1.6 +/- 17 %, -1.4 +/- 3.3 %,
+# +3.3 +/- 1.0 %: the reference's decay-time error is not resolved (its seed spread is 8.7 %);
+# LIGGGHTS, with the same contact law and less seed noise, resolves it within 5 %.
 # It costs 5.0x fewer steps than the finest setting (2.5x fewer than stiff at 0.2).
 # E x 0.01 is cheaper still but left out: lead would reach 5.3 % of its radius in overlap
 # at the expected impact speed, beyond the 5 % where Hertz's small-strain law holds.
