@@ -258,7 +258,7 @@ def verification_plot(table: pd.DataFrame, engines: list[str], out: str | Path) 
     _save(fig, out)
 
 
-def accuracy_plot(table: pd.DataFrame, front: pd.DataFrame, out: str | Path, *, paper_case: tuple[str, str],
+def accuracy_plot(table: pd.DataFrame, out: str | Path, *, paper_case: tuple[str, str],
                   targets: list[float]) -> None:
     """Error against wall-clock per engine, one panel per metric: every setting with its
     two-standard-error bar, the Pareto front as a line, the noise floor (seed spread of
@@ -283,10 +283,16 @@ def accuracy_plot(table: pd.DataFrame, front: pd.DataFrame, out: str | Path, *, 
             if len(paper):
                 ax.plot(paper["seconds"], np.maximum(100 * paper[f"{m}_error"].abs(), lo), "o", mfc="none", mec="k",
                         ms=13, mew=1.5)
-            f = front[front["engine"] == engine].sort_values("seconds") if len(front) else front
-            if len(f):
-                f = f[~f["converged"].astype(bool)]
-                ax.plot(f["seconds"], np.maximum(100 * f[f"{m}_error"].abs(), lo), "-", color=c, lw=1, alpha=0.6)
+            # This panel's Pareto front: each setting whose bound on this metric
+            # (|error| + 2 se) is below that of every cheaper one.
+            bound = 100 * (g[f"{m}_error"].abs() + Z * g[f"{m}_error_se"])
+            best, xs, ys = math.inf, [], []
+            for k in np.argsort(g["seconds"].to_numpy()):
+                if bound.iloc[k] < best:
+                    best = bound.iloc[k]
+                    xs.append(g["seconds"].iloc[k])
+                    ys.append(max(best, lo))
+            ax.step(xs, ys, where="post", color=c, lw=1, alpha=0.6)
             floor = table.loc[table["engine"] == engine, f"{m}_noise_floor"].iloc[0]
             if math.isfinite(floor):
                 ax.axhline(100 * floor, color=c, ls="--", lw=0.8, alpha=0.7)
@@ -299,6 +305,8 @@ def accuracy_plot(table: pd.DataFrame, front: pd.DataFrame, out: str | Path, *, 
             continue
         ax.set_xscale("log")
         ax.set_yscale("log")
+        ax.xaxis.set_major_formatter(matplotlib.ticker.FuncFormatter(lambda v, _: f"{v:g}"))
+        ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
         ax.set_xlabel("CPU time per run (s)")
         ax.set_title(f"error of the {titles.get(m, m)}", fontsize=9)
     axes[0].set_ylabel("|error| vs the converged setting (%)")
@@ -306,6 +314,7 @@ def accuracy_plot(table: pd.DataFrame, front: pd.DataFrame, out: str | Path, *, 
     axes[0].plot([], [], "o", mfc="none", mec="k", ms=13, label="paper: dt = 1e-6 s")
     axes[0].plot([], [], "--", color="0.3", lw=0.8, label="noise floor (seed spread)")
     axes[0].legend(fontsize=7, loc="lower left")
-    fig.suptitle("What accuracy costs: error bars are 2 standard errors over seeds; the lines join each engine's Pareto front",
+    fig.suptitle("What accuracy costs: bars are 2 standard errors over seeds; the steps are each engine's Pareto front "
+                 "of the bound |error| + 2 se",
                  fontsize=9)
     _save(fig, out)

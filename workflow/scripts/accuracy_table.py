@@ -27,6 +27,6 @@ front.to_csv(sm.output.front, index=False)
 rec = recommend(table, list(p.targets))
 with open(sm.output.recommended, "w") as f:
     yaml.safe_dump({"converged": list(p.converged), "targets": list(p.targets), "recommended": rec}, f, sort_keys=False)
-accuracy_plot(table, front, sm.output.plot, paper_case=tuple(p.paper_case), targets=list(p.targets))
+accuracy_plot(table, sm.output.plot, paper_case=tuple(p.paper_case), targets=list(p.targets))
 print(table.to_string())
 print(yaml.safe_dump(rec, sort_keys=False))
