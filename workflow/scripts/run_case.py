@@ -1,21 +1,14 @@
 """Run one case on one engine: render, run, parse, metrics (damper_analysis.runner).
 On failure the message, naming the engine's log, goes to this rule's log and to the
 terminal, and no trace is written."""
-import os
 import sys
 
 sys.stdout = sys.stderr = open(snakemake.log[0], "w", buffering=1)  # noqa: F821
 
+from damper_analysis.engines.process import prepare_job_environment  # noqa: E402
+
 sm = snakemake  # noqa: F821
-# Numba's threads: no more than the cores this job was given.
-os.environ.setdefault("NUMBA_NUM_THREADS", str(sm.threads))
-if "SLURM_JOB_ID" in os.environ and int(sm.params.options.get("mpi") or 1) > 1:
-    # Inside a Slurm job the executor plugin strips the SLURM_* allocation variables that
-    # OpenMPI's Slurm support reads, so `mpirun` (started by the LIGGGHTS adapter) would
-    # abort; without that support it starts the ranks on the job's own node (single-node
-    # MPI, the allocation's cgroup still bounds the cores).
-    os.environ.setdefault("OMPI_MCA_ras", "^slurm")
-    os.environ.setdefault("OMPI_MCA_plm", "^slurm")
+prepare_job_environment(sm.threads, int(sm.params.options.get("mpi") or 1))
 
 from damper_analysis.engines import EngineError  # noqa: E402
 from damper_analysis.runner import run_case  # noqa: E402

@@ -2,18 +2,14 @@
 (damper_analysis.runner): trace + metrics in the run directory. A blow-up fails the job,
 its message (naming the engine's log) in this rule's log and on the terminal; no trace
 is written then."""
-import os
 import sys
 
 sys.stdout = sys.stderr = open(snakemake.log[0], "w", buffering=1)  # noqa: F821
 
+from damper_analysis.engines.process import prepare_job_environment  # noqa: E402
+
 sm = snakemake  # noqa: F821
-# Numba's threads: no more than the cores this job was given.
-os.environ.setdefault("NUMBA_NUM_THREADS", str(sm.threads))
-if "SLURM_JOB_ID" in os.environ and int(sm.params.options.get("mpi") or 1) > 1:
-    # as in run_case.py: OpenMPI without its Slurm support inside a job step
-    os.environ.setdefault("OMPI_MCA_ras", "^slurm")
-    os.environ.setdefault("OMPI_MCA_plm", "^slurm")
+prepare_job_environment(sm.threads, int(sm.params.options.get("mpi") or 1))
 
 from damper_analysis.engines import EngineError  # noqa: E402
 from damper_analysis.runner import run_scene  # noqa: E402

@@ -18,6 +18,19 @@ def engine_environment() -> dict[str, str]:
     return {k: v for k, v in os.environ.items() if not k.startswith("SLURM_")}
 
 
+def prepare_job_environment(threads: int, mpi: int) -> None:
+    """Set up this process's environment for one pipeline job before an engine starts:
+    numba's threads no more than the job's cores, and, inside a Slurm job, OpenMPI
+    without its Slurm support for a multi-rank run. The slurm executor plugin strips the
+    SLURM_* allocation variables that support reads, so `mpirun` (started by the
+    LIGGGHTS adapter) would abort; without it the ranks start on the job's own node
+    (single-node MPI, the allocation's cgroup still bounds the cores)."""
+    os.environ.setdefault("NUMBA_NUM_THREADS", str(threads))
+    if "SLURM_JOB_ID" in os.environ and mpi > 1:
+        os.environ.setdefault("OMPI_MCA_ras", "^slurm")
+        os.environ.setdefault("OMPI_MCA_plm", "^slurm")
+
+
 def last_error_line(log: Path, markers: Sequence[str]) -> str | None:
     """The last line of the log that contains one of the markers (an engine's error line)."""
     if not log.is_file():
