@@ -134,10 +134,11 @@ def test_liggghts_runs_inside_a_job_step(cluster, tmp_path):
 
 # --- the pipeline through profiles/slurm versus locally ---------------------------------------
 
-def _tiny_config(workdir: Path, *, liggghts_mpi: int) -> Path:
+def _tiny_config(workdir: Path, *, liggghts_mpi: int, timestep_fraction: float | None = None) -> Path:
     """The CI tiny config (.test/config/config.yaml), cut to what a cluster check needs:
     the `number` study (2 cases), seed 1, reference + LIGGGHTS (on `liggghts_mpi` ranks),
-    no calibration, verification or accuracy stage (they add runs, not cluster features)."""
+    no calibration, verification or accuracy stage (they add runs, not cluster features).
+    `timestep_fraction` replaces the config's step (a finer one makes a run last longer)."""
     config = yaml.safe_load((ROOT / ".test" / "config" / "config.yaml").read_text())
     studies = yaml.safe_load((ROOT / ".test" / "config" / "studies" / "tiny.yaml").read_text())
     studies["base"] = str(ROOT / "config" / "scenes" / "baseline.yaml")
@@ -150,6 +151,8 @@ def _tiny_config(workdir: Path, *, liggghts_mpi: int) -> Path:
     config["calibration"]["enabled"] = False
     config["verification"]["enabled"] = False
     config.pop("accuracy", None)  # absent = disabled
+    if timestep_fraction is not None:
+        config["overrides"]["numerics.timestep_fraction"] = timestep_fraction
     path = workdir / "config" / "config.yaml"
     path.write_text(yaml.safe_dump(config, sort_keys=False))
     return path
@@ -332,12 +335,14 @@ def test_a_job_killed_for_memory_comes_back_with_twice_as_much(cluster, tmp_path
     ~450 MB such a job holds (two Snakemake processes and the solver; sstat, ci/slurm/README.md):
     slurm kills it for memory, and it comes back with 600 MB and twice the estimated time
     (the time is still damper_analysis.resources' estimate: set-resources replaced only the
-    memory)."""
+    memory). Slurm sees the memory by polling every 2 s (no cgroups, ci/slurm/slurm.conf.in),
+    so the run is made to last ~10 s (a step of 0.02 of the critical one, not 0.25): a job
+    that ends between two polls would never be caught."""
     from damper_analysis import resources
     from damper_analysis.scene import load_scene
 
     workdir = tmp_path / "retry"
-    _tiny_config(workdir, liggghts_mpi=1)
+    _tiny_config(workdir, liggghts_mpi=1, timestep_fraction=0.02)
     target = "results/runs/number/n6/reference/seed1/metrics.json"
     _snakemake(workdir, target, "--profile", str(ROOT / "profiles" / "slurm"), "--workflow-profile", "none",
                "--slurm-status-command", "squeue", "--slurm-init-seconds-before-status-checks", "5",
