@@ -85,7 +85,7 @@ cases:
     # The energy error of the contacts falls faster than dt^2: over the full 0.5 s the
     # reference's residual is 6.2e-4 at 0.1 of the critical step and 4.3e-5 at 0.05 (energy
     # lost, never gained: excess 5.8e-5 and 4.3e-5). Holding 1e-4 over a long run takes the
-    # finer step; the 0.2 s ci run holds it at 0.1 (measured below 1e-4 on all engines).
+    # finer step; the 0.2 s ci run holds it at 0.1 (reference, LIGGGHTS; YADE: its own below).
     overrides: {numerics.duration: 0.5, numerics.timestep_fraction: 0.05}
     ci: {numerics.duration: 0.2, numerics.timestep_fraction: 0.1}
     balance_tolerance: 1.0e-4
