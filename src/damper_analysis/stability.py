@@ -99,22 +99,19 @@ def balance_checked(engine: str) -> bool:
     return engine not in BALANCE_CLOSED
 
 
-def _scale(trace: Trace) -> tuple[np.ndarray, np.ndarray, float]:
-    """Stored energy, cumulative work input, and E0 + final work input (the checks' unit)."""
-    e = trace.mechanical_energy()
-    work = trace.table["e_input"].to_numpy() if trace.has("e_input") else np.zeros(len(e))
-    return e, work, e[0] + work[-1]
+def _scale(trace: Trace) -> float:
+    """E0 + final work input, J (the checks' unit)."""
+    return float(trace.mechanical_energy()[0] + trace.work_input()[-1])
 
 
 def energy_excess(trace: Trace) -> float:
     """Largest excess of the stored energy over E0 + work input so far, / (E0 + work input)."""
-    e, work, scale = _scale(trace)
-    return float(np.max(e - e[0] - work)) / scale
+    return float(np.max(trace.energy_excess())) / _scale(trace)
 
 
 def relative_residual(trace: Trace) -> float:
     """Largest |energy-balance residual|, / (E0 + work input)."""
-    return float(np.max(np.abs(trace.balance_residual()))) / _scale(trace)[2]
+    return float(np.max(np.abs(trace.balance_residual()))) / _scale(trace)
 
 
 def max_overlap(trace: Trace) -> float:

@@ -70,12 +70,19 @@ class Trace:
         """Sum of the stored energies the trace has."""
         return self.table[[c for c in STORED if self.has(c)]].sum(axis=1).to_numpy()
 
+    def work_input(self) -> np.ndarray:
+        """Cumulative work put in by prescribed motion, J (zeros when nothing drives the box)."""
+        return self.table["e_input"].to_numpy() if self.has("e_input") else np.zeros(len(self.table))
+
+    def energy_excess(self) -> np.ndarray:
+        """E_mech(t) - E_mech(0) - input(t), J: positive only when a run made energy."""
+        e = self.mechanical_energy()
+        return e - e[0] - self.work_input()
+
     def balance_residual(self) -> np.ndarray:
         """E_mech(t) + dissipated(t) - input(t) - E_mech(0), J (zero for an exact run)."""
-        e = self.mechanical_energy()
         diss = self.table["e_diss_total"].to_numpy() if self.has("e_diss_total") else 0.0
-        work = self.table["e_input"].to_numpy() if self.has("e_input") else 0.0
-        return e + diss - work - e[0]
+        return self.energy_excess() + diss
 
 
 def write_trace(outdir: Path, trace: Trace) -> Path:

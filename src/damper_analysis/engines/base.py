@@ -70,11 +70,9 @@ ENERGY_GROWTH_TOLERANCE = 0.01
 def energy_growth(trace: Trace) -> str | None:
     """Where the stored energy first exceeds E(0) + work input by more than
     ENERGY_GROWTH_TOLERANCE of max(|E(0)|, |work input|), as a message; None if it never does."""
-    e = trace.mechanical_energy()
-    work = trace.table["e_input"].to_numpy() if trace.has("e_input") else 0.0 * e
+    e, work = trace.mechanical_energy(), trace.work_input()
     scale = max(abs(e[0]), float(abs(work).max()))
-    excess = e - e[0] - work
-    over = excess > ENERGY_GROWTH_TOLERANCE * scale
+    over = trace.energy_excess() > ENERGY_GROWTH_TOLERANCE * scale
     if not over.any():
         return None
     k = int(over.argmax())
