@@ -65,6 +65,10 @@ crosscheck:
   reference: reference
   z: 2.0
   floor: 0.02
+  # The energy dissipated in the first 3 periods is judged too (an engine agrees when both
+  # agree). Assumption: floor 1 % of it, the sum of two engines' discretisation errors at
+  # the default setting (the accuracy study: |error| + 2 SE is 0.5-1.0 % per engine).
+  energy_floor: 0.01
 
 # Single-contact verification: one sphere dropped on the floor; the achieved restitution
 # (from the energy lost in the bounce) must equal the scene's, on every engine.

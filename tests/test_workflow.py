@@ -447,3 +447,26 @@ def test_bracketing_search_finds_the_damper_of_a_viscous_decay():
     assert res.value == pytest.approx(2 * M * math.log(20) / target, rel=0.01)
     miss = bracketing_search(f, 0.9, 1.0, target, tolerance=0.01, max_evaluations=12)
     assert not miss.bracketed and not miss.converged and miss.value == 0.9
+
+
+def test_agreement_needs_the_energy_in_3_periods_too():
+    """An engine agrees on a case only when its decay time AND its energy dissipated in the
+    first 3 periods agree with the reference's (issue 12); a run too short to have the
+    energy on either engine is judged on the decay time alone."""
+    from damper_analysis.studies.crosscheck import engine_agreement
+
+    def row(engine, t, e):
+        return {
+            "study": "s", "case": "c", "engine": engine, "n_seeds": 3, "n_decayed": 3,
+            "decay_time_mean": t, "decay_time_std": 0.05,
+            "e_diss_3periods_mean": e, "e_diss_3periods_std": 1e-4,
+        }  # fmt: skip
+
+    cases = pd.DataFrame([row("reference", 1.0, 0.100), row("A", 1.0, 0.1005), row("B", 1.0, 0.103)])
+    a = engine_agreement(cases, "reference", z=2.0, floor=0.02, energy_floor=0.01).set_index("engine")
+    # A: 0.5 % off, within the 1 % floor; B: 3 % off (SE 8e-5): same decay time, disagrees
+    assert a.loc["A", "agrees_with_reference"] and a.loc["A", "decay_time_agrees"]
+    assert a.loc["B", "decay_time_agrees"] and not a.loc["B", "agrees_with_reference"]
+    assert a.loc["B", "energy_3periods_relative_difference"] == pytest.approx(0.03)
+    short = cases.assign(e_diss_3periods_mean=math.nan)
+    assert engine_agreement(short, "reference", z=2.0, floor=0.02)["agrees_with_reference"].all()

@@ -26,6 +26,7 @@ crosscheck:
   reference: reference
   z: 2.0
   floor: 0.02
+  energy_floor: 0.01
 verification:
   enabled: true
   scene: config/scenes/single_drop.yaml

@@ -42,6 +42,7 @@ rule crosscheck:
         reference=REFERENCE,
         z=config["crosscheck"]["z"],
         floor=config["crosscheck"]["floor"],
+        energy_floor=config["crosscheck"]["energy_floor"],
     script:
         "../scripts/crosscheck.py"
 

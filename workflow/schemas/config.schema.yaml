@@ -96,7 +96,8 @@ properties:
       reference: {type: string, enum: [reference, liggghts, yade]}
       z: {type: number, exclusiveMinimum: 0}
       floor: {type: number, minimum: 0}
-    required: [reference, z, floor]
+      energy_floor: {type: number, minimum: 0}
+    required: [reference, z, floor, energy_floor]
   verification:
     type: object
     additionalProperties: false

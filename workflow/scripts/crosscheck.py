@@ -2,14 +2,14 @@
 
 import pandas as pd
 
-from damper_analysis.studies.crosscheck import agreement, trend
+from damper_analysis.studies.crosscheck import engine_agreement, trend
 from damper_analysis.studies.job import logged
 
 sm = snakemake
 p = sm.params
 with logged(sm):
     cases = pd.read_csv(sm.input.cases)
-    agree = agreement(cases, p.reference, z=p.z, floor=p.floor)
+    agree = engine_agreement(cases, p.reference, z=p.z, floor=p.floor, energy_floor=p.energy_floor)
     agree.to_csv(sm.output.agreement, index=False)
     tr = trend(cases, p.info)
     tr.to_csv(sm.output.trend, index=False)

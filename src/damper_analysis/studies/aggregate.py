@@ -39,7 +39,7 @@ ENVELOPE_KEYS = [
     "tail_rate_damper",
 ]
 # Measures whose spread over seeds is tabulated per case (mean, std).
-SPREAD_KEYS = ["crossing_time", "fit_decay_time", "knee_time", "knee_amplitude", "tail_rate"]
+SPREAD_KEYS = ["crossing_time", "fit_decay_time", "knee_time", "knee_amplitude", "tail_rate", "e_diss_3periods"]
 FRACTIONS = ["collision", "friction", "damper", "contact", "pp", "pw"]
 
 
@@ -235,7 +235,11 @@ def summary_table(cases: pd.DataFrame, agreement: pd.DataFrame, trend: pd.DataFr
         "tolerance",
         "ratio_to_spread",
         "agrees_with_reference",
+        "decay_time_agrees",
+        "energy_3periods_relative_difference",
+        "energy_3periods_agrees",
     ]
+    agree_cols = [c for c in agree_cols if c in agreement]
     out = cases.merge(agreement[keys + agree_cols], on=keys, how="left")
     if len(trend):
         out = out.merge(

@@ -53,7 +53,9 @@ def agreement(
         rr = ref.loc[key]
         m_e, m_r = r[f"{value}_mean"], rr[f"{value}_mean"]
         s_e, s_r = r[f"{value}_std"], rr[f"{value}_std"]
-        n_e, n_r = r["n_decayed"], rr["n_decayed"]
+        # a decay time exists only for the seeds that decayed; any other value for every seed
+        count = "n_decayed" if value == "decay_time" else "n_seeds"
+        n_e, n_r = r[count], rr[count]
         s_e, s_r = _spread(s_e, s_r), _spread(s_r, s_e)
         se = math.sqrt(s_e**2 / max(n_e, 1) + s_r**2 / max(n_r, 1))
         diff = m_e - m_r
@@ -82,6 +84,34 @@ def agreement(
             }
         )
     return pd.DataFrame(rows)
+
+
+# What an engine's agreement with the reference is judged on (issue 12): the decay time and
+# the energy dissipated in the first 3 periods. The energy reads the dynamics before the
+# packings' chaos parts the runs (its seed spread is ~0.2 %, the decay time's 2-20 %), so
+# it resolves a difference of law that the decay time's seed noise hides.
+ENERGY = "e_diss_3periods"
+
+
+def engine_agreement(
+    cases: pd.DataFrame, reference: str, z: float = 2.0, floor: float = 0.02, energy_floor: float = 0.01
+) -> pd.DataFrame:
+    """`agreement` on the decay time, with the energy dissipated in the first 3 periods
+    beside it (columns `decay_time_agrees`, `energy_3periods_*`): an engine agrees on a
+    case when both agree (the energy's tolerance floor is `energy_floor`). Cases without
+    the energy column (or runs shorter than 3 periods) are judged on the decay time alone."""
+    out = agreement(cases, reference, z=z, floor=floor)
+    out["decay_time_agrees"] = out["agrees_with_reference"]
+    if f"{ENERGY}_mean" not in cases:
+        return out
+    energy = agreement(cases, reference, z=z, floor=energy_floor, value=ENERGY)
+    for col in ("engine_mean", "reference_mean", "relative_difference", "tolerance"):
+        out[f"energy_3periods_{col}"] = energy[col].to_numpy()
+    # a run shorter than 3 periods has no such energy on either engine: not judged on it
+    judged = np.isfinite(energy["engine_mean"].to_numpy()) | np.isfinite(energy["reference_mean"].to_numpy())
+    out["energy_3periods_agrees"] = energy["agrees_with_reference"].to_numpy() | ~judged
+    out["agrees_with_reference"] = out["decay_time_agrees"] & out["energy_3periods_agrees"]
+    return out
 
 
 def kendall_tau(a: list, b: list) -> float:
