@@ -65,7 +65,7 @@ def benchmark_table(root: Path) -> pd.DataFrame:
     for f in sorted(root.rglob("*.tsv")):
         parts = f.relative_to(root).parts
         b = pd.read_csv(f, sep="\t").iloc[-1]
-        engine = next((p for p in parts if p in engines), "-")
+        engine = next((p for p in (*parts, f.stem) if p in engines), "-")  # a folder or the file
         study = parts[1] if parts[0] == "run_case" and len(parts) > 2 else "-"
         rows.append({"rule": parts[0], "study": study, "engine": engine, "cpu": b["cpu_time"], "wall": b["s"]})
     return pd.DataFrame(rows, columns=["rule", "study", "engine", "cpu", "wall"])
