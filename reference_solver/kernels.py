@@ -1,6 +1,6 @@
 """The compiled time-step kernels.
 
-``make_stepper(gravity, friction, rolling, damper, box_motion, parallel)`` returns the
+``make_stepper(gravity, friction, rolling, damper, box_motion, parallel, drive)`` returns the
 ``@njit`` kernels of one combination of effects (``Kernels``).  The flags are closure
 constants, which numba freezes at compile time: the branch of an effect that is off is
 constant-folded away, so a scene without friction runs, and even contains, no tangential
@@ -73,7 +73,7 @@ C_ROLL_PP, C_ROLL_PW = 6, 7  # rolling (CDT) torque
 NCAT = 8
 # --- further power-integrated tallies
 A_DAMPER = 8  # box dashpot C V^2
-A_INPUT = 9  # harmonic: power of the walls on the particles
+A_INPUT = 9  # harmonic: power of the walls on the particles; drive: power of the force on the box
 A_SLIP_PP, A_SLIP_PW = 10, 11  # Coulomb slip work (booked per contact, not a power)
 NACC = 12
 # --- box state
@@ -164,6 +164,8 @@ class Params(NamedTuple):
     box_damper: float
     amplitude: float
     omega_h: float
+    drive_force: float
+    omega_d: float
     skin: float
 
 
@@ -364,6 +366,7 @@ def make_stepper(
     box_motion: str,
     cache: bool = True,
     parallel: bool = False,
+    drive: bool = False,
 ):
     """Build the kernels for one combination of effects (see module docstring).
 
@@ -374,6 +377,8 @@ def make_stepper(
     ``hold`` (runtime) keeps the box at rest at its current X (settling stage).
     ``parallel`` compiles the loops over blocks as threaded loops (numba prange); the
     serial kernels run the same blocks in order, so the results are the same bits.
+    ``drive`` (free box only) adds F0 sin(omega_d t) to the box force, t = step dt from
+    the release, and tallies its power F V into the input work.
     """
     GRAVITY = bool(gravity)
     FRICTION = bool(friction)
@@ -381,12 +386,15 @@ def make_stepper(
     DAMPER = bool(damper)
     MOTION = _MOTION_CODE[box_motion]
     PARALLEL = bool(parallel)
+    DRIVE = bool(drive)
     if DAMPER and MOTION != FREE:
         raise ValueError("damper needs box_motion='free'")
+    if DRIVE and MOTION != FREE:
+        raise ValueError("drive needs box_motion='free'")
     WALL_NORMALS = _WALL_NORMALS
     SRC = _SOURCE_KEY  # see "disk cache" above
-    KEY = f"{GRAVITY}-{FRICTION}-{ROLLING}-{DAMPER}-{MOTION}-{PARALLEL}-{cache}-{SRC}"
-    TAG = f"g{GRAVITY:d}f{FRICTION:d}r{ROLLING:d}d{DAMPER:d}p{PARALLEL:d}_{box_motion}"
+    KEY = f"{GRAVITY}-{FRICTION}-{ROLLING}-{DAMPER}-{MOTION}-{PARALLEL}-{DRIVE}-{cache}-{SRC}"
+    TAG = f"g{GRAVITY:d}f{FRICTION:d}r{ROLLING:d}d{DAMPER:d}p{PARALLEL:d}" + ("F" if DRIVE else "") + f"_{box_motion}"
 
     def kernel(fn, inline="never", threaded=False):
         """@njit, named per flag combination (see "disk cache" above)."""
@@ -885,6 +893,8 @@ def make_stepper(
                 fb = -prm.box_stiffness * X + box[B_REACT]
                 if DAMPER:
                     fb -= prm.box_damper * vh  # dashpot sees the half-step velocity, like the particles
+                if DRIVE:
+                    fb += prm.drive_force * math.sin(prm.omega_d * box[B_STEP] * prm.dt)  # at this force pass's time
                 box[B_F] = fb
 
     # ------------------------------------------------------------- tally powers
@@ -950,6 +960,10 @@ def make_stepper(
             if not hold:
                 # walls on particles: -(reaction on the box), times the wall velocity
                 pw[A_INPUT] = -box[B_REACT] * V
+        if DRIVE:
+            if not hold:
+                # the driving force on the box, times its velocity
+                pw[A_INPUT] = prm.drive_force * math.sin(prm.omega_d * box[B_STEP] * prm.dt) * V
 
     @kernel
     def setup(hold, bodies, nb, walls, prm, box, tallies):

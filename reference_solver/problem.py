@@ -78,6 +78,9 @@ class Problem:
     box_v0: float = 0.0
     harmonic_amplitude: float | None = None
     harmonic_frequency: float | None = None
+    # a free box pushed by F(t) = drive_force sin(2 pi drive_frequency t), t from the release
+    drive_force: float | None = None
+    drive_frequency: float | None = None
     settle_time: float | None = None
     record_particles: bool = False
     threads: int = 1  # kernel threads; results are the same bits for any count
@@ -188,8 +191,18 @@ class Problem:
                 self.box_damper = _finite_positive("box_damper", self.box_damper, allow_zero=True)
             _must_be_none("harmonic_amplitude", self.harmonic_amplitude, "unless box_motion='harmonic'")
             _must_be_none("harmonic_frequency", self.harmonic_frequency, "unless box_motion='harmonic'")
+            if (self.drive_force is None) != (self.drive_frequency is None):
+                raise ValueError(
+                    f"drive_force={self.drive_force!r}, drive_frequency={self.drive_frequency!r}: "
+                    "give both (a driving force) or neither"
+                )
+            if self.drive_force is not None:
+                self.drive_force = _finite_positive("drive_force", self.drive_force)
+                self.drive_frequency = _finite_positive("drive_frequency", self.drive_frequency)
         else:
             why = f"with box_motion={m!r} (only for 'free')"
+            _must_be_none("drive_force", self.drive_force, why)
+            _must_be_none("drive_frequency", self.drive_frequency, why)
             _must_be_none("box_mass", self.box_mass, why)
             _must_be_none("box_stiffness", self.box_stiffness, why)
             _must_be_none("box_damper", self.box_damper, why)
@@ -251,6 +264,7 @@ class Problem:
             "friction": self.friction_pp is not None,
             "rolling": self.rolling_pp is not None,
             "damper": self.box_motion == "free" and self.box_damper is not None,
+            "drive": self.box_motion == "free" and self.drive_force is not None,
             "box_motion": self.box_motion,
             "settling": self.settle_time is not None,
         }

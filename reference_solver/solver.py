@@ -97,6 +97,8 @@ def simulate(p: Problem, progress=None) -> Result:
         box_damper=p.box_damper or 0.0,
         amplitude=p.harmonic_amplitude or 0.0,
         omega_h=2.0 * math.pi * (p.harmonic_frequency or 0.0),
+        drive_force=p.drive_force or 0.0,
+        omega_d=2.0 * math.pi * (p.drive_frequency or 0.0),
         skin=skin,
     )
     bodies = K.Bodies(pos, vel, omega, force, torque, mass, inv_mass, inv_inertia, radius, amat, bmat)
@@ -148,7 +150,13 @@ def simulate(p: Problem, progress=None) -> Result:
 
     threads = p.threads
     kern = K.make_stepper(
-        flags["gravity"], friction, flags["rolling"], flags["damper"], p.box_motion, parallel=threads > 1
+        flags["gravity"],
+        friction,
+        flags["rolling"],
+        flags["damper"],
+        p.box_motion,
+        parallel=threads > 1,
+        drive=flags["drive"],
     )
     if threads > 1:
         numba.set_num_threads(threads)
@@ -315,7 +323,7 @@ def simulate(p: Problem, progress=None) -> Result:
         col["e_diss_pp"] = pp
         col["e_diss_pw"] = pw
         col["e_diss_total"] = pp + pw + (acc[K.A_DAMPER] if flags["damper"] else 0.0)
-        if harmonic:
+        if harmonic or flags["drive"]:
             col["e_input"] = acc[K.A_INPUT]
         col["max_overlap_ratio"] = float(st[K.S_MAXOV])
         run_max_ov = max(run_max_ov, float(st[K.S_MAXOV]))

@@ -96,3 +96,50 @@ def test_a_sphere_rolls_below_and_slips_above_3_5_mu_g(engine, tmp_path):
     # and it dissipates (measured eta 2.7e-4 to 3.3e-4)
     assert above["peak_force"] == pytest.approx(cap, rel=0.005)
     assert above["loss_factor"] > 2 * max(below["loss_factor"], 1e-4)
+
+
+# --- the force-driven box, its fill absent, every engine ----------------------------------------
+
+# The start transient decays as exp(-zeta omega_n t) (zeta = 0.2 in driven_box.yaml); the fit
+# skips the first 4 periods (0.44 s, 5.6 e-folds: what is left of the transient is below 0.4 %
+# of its initial size, itself of the order of the steady amplitude) and takes the last 3.
+DRIVEN_SKIP = 4
+
+
+@pytest.mark.parametrize("engine", ENGINES)
+def test_a_force_driven_empty_box_reaches_the_closed_form_steady_response(engine, tmp_path):
+    from damper_analysis.model.derived import steady_amplitude, steady_phase
+    from damper_analysis.results.forced import steady_response
+
+    sc = load_scene(SCENES / "driven_box.yaml")
+    c, (force, f) = sc.container, sc.drive
+    w = 2 * math.pi * f
+    trace = get_engine(engine).run(sc, tmp_path / engine)
+    tab = trace.table
+    r = steady_response(tab["t"].to_numpy(), tab["box_x"].to_numpy(), f, DRIVEN_SKIP)
+    assert r is not None and r.cycles == 3
+    # measured: amplitude +4.5e-4 (reference, LIGGGHTS), +7.4e-4 (YADE); lag +1.5e-4, +6.5e-4
+    assert r.amplitude == pytest.approx(steady_amplitude(force, c.stiffness, c.mass, c.damper, w), rel=0.01)
+    assert r.phase == pytest.approx(steady_phase(c.stiffness, c.mass, c.damper, w), rel=0.01)
+    metrics = case_metrics(sc, trace)
+    # the input work closes the balance: measured 1e-8 (reference), 9e-6 (LIGGGHTS), 3e-5 (YADE)
+    # of E(0) + W; the engines' usual bounds (tests/test_agreement.py) are 1e-4 to 1e-3
+    assert metrics["work_input"] > 0.02  # about 0.028 J, most of it taken by the damper
+    assert metrics["balance_residual_max"] < 1e-3
+    # without its input column the same trace would miss the whole work: the residual is the work
+    assert trace.has("e_input")
+
+
+def test_a_force_drive_names_its_missing_or_misplaced_fields():
+    from damper_analysis.model.scene import SceneError
+
+    with pytest.raises(
+        SceneError, match=r"excitation.*'force' needs amplitude \(N\) and frequency \(Hz\); missing: frequency"
+    ):
+        load_scene(SCENES / "driven_box.yaml", {"container": {"excitation": {"frequency": None}}})
+    with pytest.raises(SceneError, match=r"initial_velocity not allowed for kind 'force'"):
+        load_scene(SCENES / "driven_box.yaml", {"container": {"excitation": {"initial_velocity": 0.1}}})
+    with pytest.raises(SceneError, match=r"container.stiffness is required for excitation kind 'force'"):
+        load_scene(SCENES / "driven_box.yaml", {"container": {"stiffness": None}})
+    with pytest.raises(SceneError, match=r"amplitude"):
+        load_scene(SCENES / "driven_box.yaml", {"container": {"excitation": {"amplitude": -0.5}}})

@@ -19,6 +19,7 @@ def case_metrics(scene: Scene, trace: Trace, threshold: float | None = None, mea
     locked-bed references of the envelope's regimes."""
     ex = scene.container.excitation
     forcing = {"frequency": ex.frequency, "amplitude": ex.amplitude} if ex.kind == "harmonic" else None
+    driving = {"force": scene.drive[0], "frequency": scene.drive[1]} if scene.drive else None
     return compute_metrics(
         trace,
         threshold,
@@ -26,6 +27,7 @@ def case_metrics(scene: Scene, trace: Trace, threshold: float | None = None, mea
         forcing=forcing,
         measure=measure,
         references=locked_bed_references(scene),
+        driving=driving,
     )
 
 

@@ -136,8 +136,8 @@ MUTATIONS = [
         [
             (
                 "templates/liggghts/box_free.j2",
-                "{{ m.damper_term(box) }}-c_wall_force",
-                "{{ m.damper_term(box) }}+c_wall_force",
+                "{{ m.drive_term(box) }}-c_wall_force",
+                "{{ m.drive_term(box) }}+c_wall_force",
             )
         ],
         LIGGGHTS,

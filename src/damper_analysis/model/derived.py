@@ -41,6 +41,26 @@ def eq8_step(m: float, k: float, xi: float) -> float:
     return 2 * math.sqrt(m / k) * (math.sqrt(1 + xi * xi) - xi)
 
 
+def steady_amplitude(force: float, stiffness: float, mass: float, damper: float, omega: float) -> float:
+    """Steady amplitude of M X'' + C X' + k X = F0 sin(omega t),
+    X = F0 / sqrt((k - M omega^2)^2 + (C omega)^2) (m; infinite at an undamped resonance);
+    S. S. Rao, Mechanical Vibrations, 5th ed. 2011, eq. (3.60)."""
+    den = math.hypot(stiffness - mass * omega * omega, damper * omega)
+    return force / den if den > 0 else math.inf
+
+
+def steady_phase(stiffness: float, mass: float, damper: float, omega: float) -> float:
+    """Lag phi of that steady response X sin(omega t - phi) behind the force, in [0, pi]:
+    phi = atan2(C omega, k - M omega^2) (Rao 2011, eq. (3.61))."""
+    return math.atan2(damper * omega, stiffness - mass * omega * omega)
+
+
+def natural_frequency(stiffness: float, mass: float) -> float:
+    """sqrt(k / M) / (2 pi), Hz: of the box alone (M the box's mass) or of the box with a
+    fill moving rigidly with it (M the box's plus the fill's mass)."""
+    return math.sqrt(stiffness / mass) / (2 * math.pi)
+
+
 @dataclass(frozen=True)
 class Derived:
     """Everything `damper check` prints; all in SI."""
@@ -70,6 +90,20 @@ class Derived:
         return asdict(self)
 
 
+def _driven_box_speed(scene: Scene) -> float:
+    """Peak speed of a force-driven box, an estimate to size the contacts: twice (a start
+    transient adds up to the steady amplitude again) omega X of the steady response, the
+    larger of the box alone and the box with its fill locked, at most F0 T / M (the
+    impulse of the force over the run, T the duration, when that is smaller)."""
+    c, fx = scene.container, scene.effects
+    force, f = required(scene.drive, "container.excitation (kind 'force')")
+    k, m = required(c.stiffness, "container.stiffness"), required(c.mass, "container.mass")
+    damper = required(c.damper, "container.damper") if fx.damper else 0.0
+    omega = 2 * math.pi * f
+    amp = max(steady_amplitude(force, k, mm, damper, omega) for mm in (m, m + scene.particles.total_mass))
+    return min(2 * omega * amp, force * scene.numerics.duration / m)
+
+
 def expected_impact_speed(scene: Scene, wall: bool = False) -> float:
     """Largest relative impact speed to size the contact stiffness: twice the box's peak
     speed (a particle meeting a wall head-on) plus a fall through the box height, or the
@@ -83,6 +117,8 @@ def expected_impact_speed(scene: Scene, wall: bool = False) -> float:
     if ex.kind == "free_decay":
         omega = math.sqrt(required(c.stiffness, "container.stiffness") / required(c.mass, "container.mass"))
         box = omega * abs(ex.x0) + abs(ex.v0)
+    elif ex.kind == "force":
+        box = _driven_box_speed(scene)
     elif ex.kind == "harmonic":
         box = (
             2
@@ -158,8 +194,8 @@ def derived(scene: Scene) -> Derived:
     rayleigh = min(rayleigh_time(g.material, g.min_diameter / 2) for g in scene.particles.groups)
     c = scene.container
     fn = (
-        math.sqrt(required(c.stiffness, "container.stiffness") / required(c.mass, "container.mass")) / (2 * math.pi)
-        if c.excitation.kind == "free_decay"
+        natural_frequency(required(c.stiffness, "container.stiffness"), required(c.mass, "container.mass"))
+        if c.excitation.drives_free_box
         else None
     )
     return Derived(

@@ -76,10 +76,12 @@ def _resolve_material(value: Any, info: ValidationInfo) -> Any:
 
 
 class Excitation(_Strict):
-    """How the box moves: held (`fixed`), released from an initial state (`free_decay`), or
-    driven by a prescribed harmonic displacement X(t) = A sin(2 pi f t) (`harmonic`)."""
+    """How the box moves: held (`fixed`), released from an initial state (`free_decay`),
+    driven by a prescribed harmonic displacement X(t) = A sin(2 pi f t) (`harmonic`:
+    amplitude A in m), or free on its spring (and damper) and pushed by the force
+    F(t) = F0 sin(2 pi f t) (`force`: amplitude F0 in N), both from the release."""
 
-    kind: Literal["fixed", "free_decay", "harmonic"]
+    kind: Literal["fixed", "free_decay", "harmonic", "force"]
     initial_displacement: Number | None = None
     initial_velocity: Number | None = None
     amplitude: Positive | None = None
@@ -90,17 +92,26 @@ class Excitation(_Strict):
         free = {"initial_displacement", "initial_velocity"}
         harmonic = {"amplitude", "frequency"}
         given = {k for k in free | harmonic if getattr(self, k) is not None}
-        allowed = {"fixed": {"initial_displacement"}, "free_decay": free, "harmonic": harmonic}[self.kind]
+        allowed = {"fixed": {"initial_displacement"}, "free_decay": free, "harmonic": harmonic, "force": harmonic}[
+            self.kind
+        ]
         extra = given - allowed
         if extra:
             raise ValueError(
                 f"{', '.join(sorted(extra))} not allowed for kind {self.kind!r} (allowed: {', '.join(sorted(allowed)) or 'none'})"
             )
-        if self.kind == "harmonic" and given != harmonic:
-            raise ValueError("kind 'harmonic' needs amplitude and frequency")
+        if self.kind in ("harmonic", "force") and given != harmonic:
+            missing = ", ".join(sorted(harmonic - given))
+            unit = "m" if self.kind == "harmonic" else "N"
+            raise ValueError(f"kind {self.kind!r} needs amplitude ({unit}) and frequency (Hz); missing: {missing}")
         if self.kind == "free_decay" and not given:
             raise ValueError("kind 'free_decay' needs initial_displacement or initial_velocity")
         return self
+
+    @property
+    def drives_free_box(self) -> bool:
+        """The box is free on its spring: released (`free_decay`) or pushed (`force`)."""
+        return self.kind in ("free_decay", "force")
 
     @property
     def x0(self) -> float:
@@ -305,7 +316,7 @@ class Effects(_Strict):
     rolling_resistance: bool = False
     damper: bool = False
     settling: bool = False
-    # Forcing is not a switch here: it is container.excitation.kind == "harmonic".
+    # Forcing is not a switch here: it is container.excitation.kind "harmonic" or "force".
 
 
 class Numerics(_Strict):
@@ -356,14 +367,16 @@ class Scene(_Strict):
             raise ValueError(
                 "effects.rolling_resistance needs effects.friction (rolling resistance acts through contact friction)"
             )
-        kind = c.excitation.kind
+        kind, free = c.excitation.kind, c.excitation.drives_free_box
         for key in ("mass", "stiffness"):
             value = getattr(c, key)
-            if kind == "free_decay" and value is None:
-                raise ValueError(f"container.{key} is required for excitation kind 'free_decay'")
-            if kind != "free_decay" and value is not None:
-                raise ValueError(f"container.{key} is only used with excitation kind 'free_decay' (kind is {kind!r})")
-        if fx.damper and kind != "free_decay":
+            if free and value is None:
+                raise ValueError(f"container.{key} is required for excitation kind {kind!r}")
+            if not free and value is not None:
+                raise ValueError(
+                    f"container.{key} is only used with excitation kind 'free_decay' or 'force' (kind is {kind!r})"
+                )
+        if fx.damper and not free:
             raise ValueError(f"effects.damper acts on a free box; excitation kind is {kind!r}")
         _check_fit(self)
         if self.contact.damping_constant is not None:
@@ -375,12 +388,24 @@ class Scene(_Strict):
     # Convenience views -------------------------------------------------------------
     @property
     def box_motion(self) -> Literal["fixed", "free", "harmonic"]:
+        """How the engines move the box; a force-driven box is a free one (see `drive`)."""
         motion: dict[str, Literal["fixed", "free", "harmonic"]] = {
             "fixed": "fixed",
             "free_decay": "free",
             "harmonic": "harmonic",
+            "force": "free",
         }
         return motion[self.container.excitation.kind]
+
+    @property
+    def drive(self) -> tuple[float, float] | None:
+        """(F0 in N, f in Hz) of the force F0 sin(2 pi f t) on a free box (kind `force`), else None."""
+        ex = self.container.excitation
+        if ex.kind != "force":
+            return None
+        return required(ex.amplitude, "container.excitation.amplitude"), required(
+            ex.frequency, "container.excitation.frequency"
+        )
 
     @property
     def mass_ratio(self) -> float | None:

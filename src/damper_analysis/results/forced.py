@@ -20,6 +20,13 @@ Members in Structural Mechanics; Ungar & Kerwin 1962, JASA 34, 954), with the re
 energy U = 1/2 m_fill (A omega)^2, the kinetic energy of the fill moving rigidly with the
 box (a stated reference: the fill stores no elastic energy of its own worth naming). So
 eta = c_eff / (m_fill omega) for a sinusoidal drive.
+
+A force-driven box (excitation kind `force`, F = F0 sin(omega t) on the box on its spring)
+is read by its steady response instead: X(t) = a sin(omega t) + b cos(omega t) fitted by
+least squares over whole cycles after a skipped start transient, amplitude sqrt(a^2 + b^2)
+and lag phi = atan2(-b, a) behind the force (`steady_response`); for the empty box the
+closed form is model.derived.steady_amplitude / steady_phase. The amplitude reduction of a
+fill at a frequency is 1 - X_with / X_without (`amplitude_reduction`).
 """
 
 from __future__ import annotations
@@ -117,3 +124,51 @@ def forced_response(
         cycles=n,
         t_start=float(tt[0]),
     )
+
+
+@dataclass(frozen=True)
+class SteadyResponse:
+    """The steady harmonic part of a force-driven box's displacement."""
+
+    amplitude: float  # m, sqrt(a^2 + b^2) of X = a sin(omega t) + b cos(omega t) (+ offset)
+    phase: float  # rad, lag behind the force F0 sin(omega t), atan2(-b, a)
+    fit_residual: float  # rms(X - fit) / rms(X - offset)
+    cycles: int
+    t_start: float  # s, the first fitted time
+
+    def as_dict(self) -> dict:
+        return asdict(self)
+
+
+def steady_response(t: np.ndarray, x: np.ndarray, frequency: float, skip: int) -> SteadyResponse | None:
+    """X = a sin(omega t) + b cos(omega t) + c by least squares over the whole cycles after
+    `skip` periods (the start transient: it decays as exp(-zeta omega_n t), so the caller
+    skips enough periods for it to fall below its tolerance); None if no whole cycle is left."""
+    t0, t1, n = whole_cycles(t, 1.0 / frequency, skip)
+    rows = (t >= t0 - 1e-9 * t1) & (t <= t1 + 1e-9 * t1)
+    if n < 1 or rows.sum() < 8:
+        return None
+    w = 2 * math.pi * frequency
+    tt, xx = t[rows], x[rows]
+    design = np.column_stack([np.sin(w * tt), np.cos(w * tt), np.ones_like(tt)])
+    (a, b, c), *_ = np.linalg.lstsq(design, xx, rcond=None)
+    rms = float(np.sqrt(np.mean((xx - c) ** 2)))
+    return SteadyResponse(
+        amplitude=float(math.hypot(a, b)),
+        phase=float(math.atan2(-b, a)),
+        fit_residual=float(np.sqrt(np.mean((xx - design @ np.array([a, b, c])) ** 2)) / rms) if rms > 0 else math.nan,
+        cycles=n,
+        t_start=float(tt[0]),
+    )
+
+
+def steady_skip(t_end: float, frequency: float) -> int:
+    """The default start transient skipped by the metrics: the first half of the run's
+    whole cycles (at least one), the fit taking the second half."""
+    n = int(t_end * frequency + 1e-6)
+    return max(1, n // 2)
+
+
+def amplitude_reduction(with_fill: float, without_fill: float) -> float:
+    """1 - X_with / X_without: the fill's reduction of the steady amplitude at one frequency."""
+    return 1.0 - with_fill / without_fill

@@ -35,7 +35,7 @@ import yaml
 
 from damper_analysis.model.packaged import config_path
 from damper_analysis.results.envelope import crossing_time, envelope_metrics, half_cycle_peaks
-from damper_analysis.results.forced import Drive, forced_response, loss_factor
+from damper_analysis.results.forced import Drive, forced_response, loss_factor, steady_response, steady_skip
 from damper_analysis.results.trace import MECHANISMS, Trace
 
 METRICS_FILE = "metrics.json"
@@ -106,11 +106,14 @@ def compute_metrics(
     forcing: dict | None = None,
     measure: str | None = None,
     references: dict | None = None,
+    driving: dict | None = None,
 ) -> dict:
     """All metrics of one trace, as plain JSON-able values. `decay_time` is the headline
     decay measure named by `measure` (DECAY_MEASURES; default metrics.yaml), the others
     stay beside it under their own keys. `references` (from the scene: the knee amplitude
-    mu g / omega^2 and the tail rate of the damper alone) are copied in."""
+    mu g / omega^2 and the tail rate of the damper alone) are copied in. `driving`
+    ({force, frequency}: a force-driven box) adds its steady response (`steady`: amplitude
+    and phase over the second half of the whole cycles, results.forced.steady_response)."""
     threshold = default_threshold() if threshold is None else threshold
     measure = check_measure(default_measure() if measure is None else measure)
     tab = trace.table
@@ -123,7 +126,9 @@ def compute_metrics(
     amp, delta, zeta = decrement_vs_amplitude(t, x)
     T = period(t, x)
     # a free decay's envelope; a driven box has none (its amplitude is prescribed)
-    envelope = envelope_metrics(t, x, threshold, sensitivity_thresholds()) if forcing is None else {}
+    envelope = (
+        envelope_metrics(t, x, threshold, sensitivity_thresholds()) if forcing is None and driving is None else {}
+    )
     out = {
         "engine": trace.meta.get("engine"),
         "scene": trace.meta.get("scene"),
@@ -159,6 +164,10 @@ def compute_metrics(
     }
     if forcing is not None and trace.has("e_input"):
         out.update(_forced(t, tab, forcing, fill_mass))
+    if driving is not None:
+        f = driving["frequency"]
+        steady = steady_response(t, x, f, steady_skip(float(t[-1]), f))
+        out["steady"] = steady.as_dict() if steady is not None else None
     return out
 
 

@@ -97,6 +97,21 @@ def _free_box_deck(plan: RunPlan) -> dict:
     return {"box": box}
 
 
+def _drive_deck(plan: RunPlan) -> dict:
+    """The driving force's keys, added to the free box's (box.drive)."""
+    force, frequency = required(plan.scene.drive, "container.excitation (kind 'force')")
+    box = dict(_free_box_deck(plan)["box"])
+    box["drive"] = {"force": force, "omega": 2 * math.pi * frequency}
+    return {"box": box}
+
+
+def _drive_mapping(plan: RunPlan) -> dict:
+    return {
+        "drive": "F0 sin(omega step dt) added to the ghost atom's fix addforce (evaluated at the step's new "
+        "positions, as the spring); its power F V sampled every step after the final kick (output.j2)"
+    }
+
+
 def _harmonic_box_deck(plan: RunPlan) -> dict:
     ex = plan.scene.container.excitation
     frequency = required(ex.frequency, "container.excitation.frequency")
@@ -211,6 +226,20 @@ EFFECTS: tuple[Effect, ...] = (
             ),
         ),
         powers=("p_damper",),
+    ),
+    Effect(
+        "drive",
+        on=lambda p: p.scene.drive is not None,
+        deck=_drive_deck,
+        columns=(
+            Column(
+                "e_input",
+                "integral of F0 sin(omega t) V_box over every step (the driving force's work on the box)",
+                lambda rows, p: time_integral(rows, "p_input", p.dt),
+            ),
+        ),
+        mapping=_drive_mapping,
+        powers=("p_input",),
     ),
     Effect(
         "box_harmonic",

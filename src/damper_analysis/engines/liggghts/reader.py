@@ -253,9 +253,10 @@ def build_trace(plan: RunPlan, outdir: Path, log: Path) -> tuple[pd.DataFrame, d
     if motion == "free":
         box = (table["e_box_kin"] + table["e_spring"]).to_numpy()
         damper = table["e_diss_damper"].to_numpy() if "e_diss_damper" in table else 0.0
-        checks["box_balance_residual_max"] = float(np.max(np.abs(box - box[0] + damper - w_on_box)))
+        drive = table["e_input"].to_numpy() if "e_input" in table else 0.0
+        checks["box_balance_residual_max"] = float(np.max(np.abs(box - box[0] + damper - w_on_box - drive)))
         doc["balance_residual"] = (
-            "the box's own energy balance E_box + E_spring + W_damper - W_particles_on_box (all measured): checks "
+            "the box's own energy balance E_box + E_spring + W_damper - W_particles_on_box - W_drive (all measured): checks "
             "the two-way coupling, not the contacts"
         )
     else:

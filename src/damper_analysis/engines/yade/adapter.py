@@ -178,6 +178,8 @@ def sdof_every(plan: RunPlan) -> int | None:
         return int(plan.options["sdof_every"])
     ex = scene.container.excitation
     frequency = d.natural_frequency if scene.box_motion == "free" else ex.frequency
+    if scene.drive is not None and frequency is not None:  # a force-driven box: the faster of the two
+        frequency = max(frequency, scene.drive[1])
     period = 1.0 / required(frequency, "the box's natural or driving frequency")
     return max(1, min(SDOF_MAX_STEPS, int(period / (SDOF_UPDATES_PER_PERIOD * d.timestep))))
 
@@ -272,8 +274,9 @@ def context(plan: RunPlan) -> tuple[dict, dict]:
             mass=c.mass,
             stiffness=c.stiffness,
             damper=c.damper if fx.damper else None,
-            amplitude=ex.amplitude,
-            frequency=ex.frequency,
+            amplitude=ex.amplitude if ex.kind == "harmonic" else None,
+            frequency=ex.frequency if ex.kind == "harmonic" else None,
+            drive=dict(force=scene.drive[0], frequency=scene.drive[1]) if scene.drive else None,
         ),
         particles=[
             dict(
@@ -367,6 +370,12 @@ def mappings(
             "positions and velocities the leapfrog's kicks pair with (half a step behind the interval: no lag, no "
             "hidden damping); damper work tallied from the force applied",
         }
+        if scene.drive is not None:
+            out["drive"] = {
+                "every_steps": p["sdof_every"],
+                "rule": "F0 sin(omega t) held for every_steps steps, taken at the mean time of the kicks it is held "
+                "over; its work on the box tallied from the force applied, as the damper's (templates/yade/drive.py.j2)",
+            }
     elif scene.box_motion == "harmonic":
         out["input_work"] = {
             "every_steps": p["sdof_every"],
@@ -496,6 +505,8 @@ def columns_doc(scene: Scene, overlap: dict | None) -> dict:
         tallied.append("e_diss_damper = work of the damper force the script applied")
     if motion == "harmonic":
         tallied.append("e_input = work of the walls on the fill, from the fill's x momentum")
+    if scene.drive is not None:
+        tallied.append("e_input = work of the driving force the script applied on the box")
     doc = {
         "measured": measured,
         "tallied": tallied,
