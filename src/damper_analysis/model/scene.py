@@ -35,7 +35,7 @@ from pydantic import (
 from damper_analysis.model import materials as matlib
 from damper_analysis.model.materials import Integer, Material, Name, Number, refuse_booleans
 from damper_analysis.model.overrides import OverrideError, override
-from damper_analysis.model.yamlio import YamlError, load_yaml
+from damper_analysis.model.yamlio import YamlError, load_mapping
 
 Positive = Annotated[Number, Field(gt=0)]
 Vec3 = tuple[Number, Number, Number]
@@ -532,12 +532,7 @@ def load_scene(path: str | Path, overrides: dict | None = None, *, materials: st
     top-level `material_library:` key (a path relative to the scene file), else the
     package's library (config/materials.yaml)."""
     path = Path(path)
-    try:
-        data = load_yaml(path, "scene")
-    except YamlError as err:
-        raise SceneError(str(err)) from None
-    if not isinstance(data, dict):
-        raise SceneError(f"invalid scene {path}: the top level must be a mapping")
+    data = load_mapping(path, "scene", SceneError, prefix=f"invalid scene {path}")
     if overrides:
         try:
             data = override(data, overrides)

@@ -7,7 +7,7 @@ is reported with the file's name and the line, never as a traceback.
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any
+from typing import Any, NoReturn
 
 import yaml
 
@@ -78,3 +78,22 @@ def load_yaml(path: str | Path, what: str = "file") -> Any:
             f"{what} {path}: not UTF-8 text (byte 0x{raw[err.start]:02x} at line {line}, column {column})"
         ) from None
     return parse_yaml(text, f"{what} {path}")
+
+
+def load_mapping(path: str | Path, what: str, error: type[Exception], prefix: str = "") -> dict:
+    """The top-level mapping of a YAML file (scene, study table, forced study): a file that
+    cannot be read or parsed, or whose top level is not a mapping, raises `error` (the
+    caller's own error class) with the message naming the file; `prefix` starts the
+    not-a-mapping message (default: `what` and the path)."""
+    path = Path(path)
+    try:
+        data = load_yaml(path, what)
+    except YamlError as err:
+        _raise(error, str(err))
+    if not isinstance(data, dict):
+        _raise(error, f"{prefix or f'{what} {path}'}: the top level must be a mapping")
+    return data
+
+
+def _raise(error: type[Exception], message: str) -> NoReturn:
+    raise error(message) from None

@@ -20,7 +20,7 @@ import pandas as pd
 
 from damper_analysis import GRAVITY
 from damper_analysis.model.scene import Scene
-from damper_analysis.model.yamlio import YamlError, load_yaml
+from damper_analysis.model.yamlio import load_mapping
 from damper_analysis.studies.tables import SEED_KEY, case_scene, compose, value_label
 
 ENGINES = ("reference", "liggghts", "yade")
@@ -102,12 +102,7 @@ def _numbers(raw: dict, key: str, path: Path) -> list[float]:
 def load_study(path: str | Path) -> ForcedStudy:
     """Read a forced study file; ForcedStudyError naming the field for bad input."""
     path = Path(path)
-    try:
-        raw = load_yaml(path, "forced study")
-    except YamlError as err:
-        raise ForcedStudyError(str(err)) from None
-    if not isinstance(raw, dict):
-        raise ForcedStudyError(f"forced study {path}: the top level must be a mapping")
+    raw = load_mapping(path, "forced study", ForcedStudyError)
     unknown = sorted(set(raw) - KEYS)
     if unknown:
         raise ForcedStudyError(f"forced study {path}: unknown keys {unknown}; allowed: {sorted(KEYS)}")

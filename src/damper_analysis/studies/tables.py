@@ -33,7 +33,7 @@ import yaml
 
 from damper_analysis.model.overrides import override
 from damper_analysis.model.scene import Scene, load_scene
-from damper_analysis.model.yamlio import YamlError, load_yaml
+from damper_analysis.model.yamlio import load_mapping
 
 SEED_KEY = "particles.seed"
 
@@ -152,11 +152,8 @@ def _relative_to(path: str, anchor: Path) -> Path:
 def study_table(path: str | Path) -> StudyTable:
     """Read a study file; raises StudyError for a missing base scene or fit case."""
     path = Path(path)
-    try:
-        raw = load_yaml(path, "study file")
-    except YamlError as err:
-        raise StudyError(str(err)) from None
-    if not isinstance(raw, dict) or "studies" not in raw:
+    raw = load_mapping(path, "study file", StudyError)
+    if "studies" not in raw:
         raise StudyError(f"study file {path}: needs a top-level `studies:` mapping")
     default_base = raw.get("base")
     studies = {}
