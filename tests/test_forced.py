@@ -137,8 +137,12 @@ def test_a_force_drive_names_its_missing_or_misplaced_fields():
         SceneError, match=r"excitation.*'force' needs amplitude \(N\) and frequency \(Hz\); missing: frequency"
     ):
         load_scene(SCENES / "driven_box.yaml", {"container": {"excitation": {"frequency": None}}})
-    with pytest.raises(SceneError, match=r"initial_velocity not allowed for kind 'force'"):
-        load_scene(SCENES / "driven_box.yaml", {"container": {"excitation": {"initial_velocity": 0.1}}})
+    # a prescribed motion has no spring: the box's mass given with it is refused, naming the kinds
+    with pytest.raises(SceneError, match=r"container.mass is only used with excitation kind 'free_decay' or 'force'"):
+        load_scene(
+            SCENES / "driven_box.yaml",
+            {"container": {"damper": None, "excitation": {"kind": "harmonic"}}, "effects": {"damper": False}},
+        )
     with pytest.raises(SceneError, match=r"container.stiffness is required for excitation kind 'force'"):
         load_scene(SCENES / "driven_box.yaml", {"container": {"stiffness": None}})
     with pytest.raises(SceneError, match=r"amplitude"):

@@ -37,16 +37,28 @@ def planned(text: str, rule: str) -> int:
 
 def test_cases_are_named_from_their_values_and_drive_at_gamma():
     study = load_study(FULL)
-    assert len(study.cases) == 18 and "f10_G0p5" in study.cases and "f25_G4" in study.cases
+    assert len(study.cases) == 10 and "f10_G0p3" in study.cases and "f25_G4" in study.cases
     scene = study.scene("f25_G0p3", seed=2)
     ex = scene.container.excitation
     assert ex.kind == "harmonic" and ex.frequency == 25.0 and scene.particles.seed == 2
     assert ex.amplitude * (2 * math.pi * ex.frequency) ** 2 / GRAVITY == pytest.approx(0.3, rel=1e-12)
-    # 8 cycles and one row; 100 rows per cycle
-    assert scene.numerics.duration * ex.frequency == pytest.approx(8.01)
+    # 6 cycles and one row; 100 rows per cycle
+    assert scene.numerics.duration * ex.frequency == pytest.approx(6.01)
     assert scene.numerics.output_interval * ex.frequency == pytest.approx(0.01)
-    # every case x engine x its seeds (YADE one)
-    assert len(study.runs()) == 18 * (3 + 3 + 1)
+    # every case x engine x its seeds (LIGGGHTS two, YADE one and at 25 Hz only)
+    assert len(study.runs()) == 10 * (3 + 2) + 5
+    # the resonance sweep: 5 frequencies with the fill (2 seeds) and without (1: not chaotic)
+    assert len(study.resonance_runs()) == 5 * (2 + 1)
+    start = study.scene("res_empty_f10p07", seed=1)
+    ex, box = start.container.excitation, start.container
+    # the empty box starts on its steady orbit: X(0) = -X sin(phi), V(0) = X omega cos(phi)
+    w = 2 * math.pi * 10.07
+    x = ex.amplitude / math.hypot(box.stiffness - box.mass * w**2, box.damper * w)
+    assert ex.kind == "force" and math.hypot(ex.initial_displacement, ex.initial_velocity / w) == pytest.approx(x)
+    assert start.particles.count == 1 and not start.effects.gravity
+    assert study.natural_frequencies()["with_fill"] == pytest.approx(
+        math.sqrt(box.stiffness / (box.mass + study.scene("res_fill_f10p07", 1).particles.total_mass)) / (2 * math.pi)
+    )
 
 
 @pytest.mark.parametrize(
@@ -58,6 +70,11 @@ def test_cases_are_named_from_their_values_and_drive_at_gamma():
         ({"cycles": 1}, ["cycles", ">= 2"]),
         ({"overrides": {"particles.count": 0}}, ["particles", "count"]),
         ({"gammas": [1.0]}, ["gammas", "allowed"]),
+        ({"engine_frequencies": {"yade": [12.0]}}, ["engine_frequencies.yade", "12.0", "frequencies"]),
+        ({"resonance": {"force": 0.06, "frequencies": [9.0]}}, ["resonance.empty", "required"]),
+        ({"resonance": {"force": -1, "frequencies": [9.0], "empty": {}}}, ["resonance.force", "-1", "> 0"]),
+        ({"resonance": {"force": 1, "frequencies": [], "empty": {}}}, ["resonance.frequencies", "non-empty"]),
+        ({"resonance": {"force": 1, "frequencies": [9.0], "empty": {}, "cycle": 3}}, ["cycle", "allowed"]),
     ],
 )
 def test_bad_study_input_is_refused_naming_the_field(change, words, tmp_path):
@@ -73,7 +90,9 @@ def test_bad_study_input_is_refused_naming_the_field(change, words, tmp_path):
 
 def test_target_plans_every_run_and_is_not_part_of_rule_all(tmp_path):
     text = snakemake(tmp_path, REPO / "config" / "config.yaml", "-n", "forced")
-    assert planned(text, "forced_run_case") == 18 * 7 and planned(text, "forced_figure") == 1
+    study = load_study(FULL)
+    assert planned(text, "forced_run_case") == len(study.runs()) + len(study.resonance_runs()) == 70
+    assert planned(text, "forced_figure") == planned(text, "forced_resonance_figure") == 1
     text = snakemake(tmp_path, TINY_CONFIG, "-n")  # the default target
     assert planned(text, "all") == 1 and planned(text, "forced_run_case") == 0
     # rule all has the figures from data already there: damping vs amplitude and the energy
@@ -102,3 +121,13 @@ def test_tiny_forced_study_on_every_engine(tmp_path):
         values = high[col].to_numpy()
         assert values == pytest.approx(values[0], rel=0.02), col
     assert (high["loss_factor"] > 0.05).all()
+    # the resonance sweep's tiny version: the empty box on its closed-form orbit on every
+    # engine (it starts there; measured to within 1e-3), the filled one beside it
+    res = pd.read_csv(tmp_path / "results" / "forced" / "resonance_runs.csv")
+    assert len(res) == 2 * 3
+    empty, filled = res[res["fill"] == "without"], res[res["fill"] == "with"]
+    assert empty["amplitude"].to_numpy() == pytest.approx(empty["closed_form_empty"].to_numpy(), rel=0.01)
+    assert (filled["amplitude"] > 0).all() and (filled["cycles"] == 3).all()
+    reduction = pd.read_csv(tmp_path / "results" / "summary" / "forced_amplitude_reduction.csv")
+    assert set(reduction["engine"]) == {"reference", "liggghts", "yade"}
+    assert (tmp_path / "results" / "report" / "forced_frequency_response.png").stat().st_size > 10_000

@@ -6,12 +6,17 @@
 # trace + metrics) through damper_analysis.runner; the metrics' `forced` fit of each run
 # becomes results/forced/runs.csv, their seed mean and spread results/summary/forced.csv,
 # and the figures of c_eff, m_eff / m_fill and the loss factor versus Gamma
-# results/report/forced_response.png.
+# results/report/forced_response.png. The study's resonance sweep (a force-driven box,
+# with and without its fill) runs through the same rule; its steady amplitudes become
+# results/forced/resonance_runs.csv, results/summary/forced_resonance.csv and
+# results/summary/forced_amplitude_reduction.csv, and the figure "frequency response with
+# and without particles" results/report/forced_frequency_response.png.
 from damper_analysis.studies import forced as forced_study
 
 FORCED = config.get("forced") or {}
 FORCED_STUDY = forced_study.load_study(locate(FORCED["study"])) if FORCED else None
 FORCED_RUNS = FORCED_STUDY.runs(ENGINES) if FORCED_STUDY else []
+FORCED_RES_RUNS = FORCED_STUDY.resonance_runs(ENGINES) if FORCED_STUDY else []
 FORCED_RUN = "results/forced/{case}/{engine}/seed{seed}"
 
 
@@ -25,7 +30,7 @@ rule forced_run_case:
     benchmark:
         "results/benchmarks/forced_run_case/{case}/{engine}/seed{seed}.tsv"
     wildcard_constraints:
-        case="|".join(FORCED_STUDY.cases) if FORCED_STUDY else "(?!)",
+        case="|".join(FORCED_STUDY.all_cases) if FORCED_STUDY else "(?!)",
         engine="|".join(ENGINES),
         seed=r"\d+",
     # cluster resources as run_case's (common.smk "Cluster resources"), from the scene
@@ -94,9 +99,57 @@ rule forced_figure:
         "../scripts/forced_figure.py"
 
 
+rule forced_resonance_table:
+    input:
+        study=FORCED_STUDY.path if FORCED_STUDY else [],
+        metrics=[rules.forced_run_case.output.metrics.format(case=c, engine=e, seed=s) for c, e, s in FORCED_RES_RUNS],
+    output:
+        runs="results/forced/resonance_runs.csv",
+        summary=report(
+            "results/summary/forced_resonance.csv",
+            caption="../report/forced_resonance.rst",
+            category="9. Forced response",
+        ),
+        reduction=report(
+            "results/summary/forced_amplitude_reduction.csv",
+            caption="../report/forced_resonance.rst",
+            category="9. Forced response",
+        ),
+    log:
+        "logs/forced_resonance_table.log",
+    localrule: True
+    conda:
+        "../envs/damper.yaml"
+    params:
+        runs=FORCED_RES_RUNS,
+    script:
+        "../scripts/forced_resonance_table.py"
+
+
+rule forced_resonance_figure:
+    input:
+        summary=rules.forced_resonance_table.output.summary,
+        reduction=rules.forced_resonance_table.output.reduction,
+    output:
+        figure=report(
+            "results/report/forced_frequency_response.png",
+            caption="../report/forced_resonance.rst",
+            category="9. Forced response",
+        ),
+    log:
+        "logs/forced_resonance_figure.log",
+    localrule: True
+    conda:
+        "../envs/damper.yaml"
+    script:
+        "../scripts/forced_resonance_figure.py"
+
+
 rule forced:
     default_target: False
     input:
         rules.forced_table.output,
         rules.forced_figure.output,
+        rules.forced_resonance_table.output if FORCED_RES_RUNS else [],
+        rules.forced_resonance_figure.output if FORCED_RES_RUNS else [],
     localrule: True

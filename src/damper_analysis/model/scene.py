@@ -79,7 +79,8 @@ class Excitation(_Strict):
     """How the box moves: held (`fixed`), released from an initial state (`free_decay`),
     driven by a prescribed harmonic displacement X(t) = A sin(2 pi f t) (`harmonic`:
     amplitude A in m), or free on its spring (and damper) and pushed by the force
-    F(t) = F0 sin(2 pi f t) (`force`: amplitude F0 in N), both from the release."""
+    F(t) = F0 sin(2 pi f t) (`force`: amplitude F0 in N; an initial displacement and
+    velocity may be given), both from the release."""
 
     kind: Literal["fixed", "free_decay", "harmonic", "force"]
     initial_displacement: Number | None = None
@@ -92,15 +93,18 @@ class Excitation(_Strict):
         free = {"initial_displacement", "initial_velocity"}
         harmonic = {"amplitude", "frequency"}
         given = {k for k in free | harmonic if getattr(self, k) is not None}
-        allowed = {"fixed": {"initial_displacement"}, "free_decay": free, "harmonic": harmonic, "force": harmonic}[
-            self.kind
-        ]
+        allowed = {
+            "fixed": {"initial_displacement"},
+            "free_decay": free,
+            "harmonic": harmonic,
+            "force": harmonic | free,  # a force-driven box may start moving (e.g. on a steady orbit)
+        }[self.kind]
         extra = given - allowed
         if extra:
             raise ValueError(
                 f"{', '.join(sorted(extra))} not allowed for kind {self.kind!r} (allowed: {', '.join(sorted(allowed)) or 'none'})"
             )
-        if self.kind in ("harmonic", "force") and given != harmonic:
+        if self.kind in ("harmonic", "force") and not harmonic <= given:
             missing = ", ".join(sorted(harmonic - given))
             unit = "m" if self.kind == "harmonic" else "N"
             raise ValueError(f"kind {self.kind!r} needs amplitude ({unit}) and frequency (Hz); missing: {missing}")

@@ -7,6 +7,20 @@ run the fill's effective mass and damping, energy per cycle and loss factor
 A case is named from its values, `f{f}_G{Gamma}` (e.g. f10_G0p5): the amplitude is
 A = Gamma g / omega^2, the run lasts `cycles` periods plus one output row (the fit takes
 the whole cycles after the first) at `rows_per_cycle` rows per period.
+
+A `resonance:` block adds the force-driven box swept through its resonance: the box on
+its spring k and damper C pushed by F0 sin(2 pi f t) (excitation kind `force`) at each of
+its `frequencies`, with the fill (`res_fill_f9p25`) and without it (`res_empty_f9p25`:
+the block's `empty` overrides, one sphere floating without gravity at the box's centre,
+never touched, so the box is the textbook driven oscillator). Every run starts on the
+empty box's steady orbit, X(0) = -X sin(phi), V(0) = X omega cos(phi) (the closed form of
+model.derived.steady_amplitude / steady_phase): the empty box has no start transient at
+all, the filled one only the fill's. Its steady amplitude is fitted over the second half
+of its `cycles` whole periods (results.forced.steady_response, the metrics' `steady`).
+Natural frequencies: of the box alone sqrt(k / M) / (2 pi), and with the fill
+sqrt(k / (M + m_fill)) / (2 pi), the fill moving rigidly with the box (a locked fill; a
+sliding fill takes part of its mass out of the motion, so the filled peak lies between
+the two).
 """
 
 from __future__ import annotations
@@ -19,15 +33,21 @@ import numpy as np
 import pandas as pd
 
 from damper_analysis import GRAVITY
-from damper_analysis.model.scene import Scene
+from damper_analysis.model.derived import natural_frequency, steady_amplitude, steady_phase
+from damper_analysis.model.scene import Scene, required
 from damper_analysis.model.yamlio import load_mapping
+from damper_analysis.results.forced import amplitude_reduction
 from damper_analysis.studies.tables import SEED_KEY, case_scene, compose, value_label
 
 ENGINES = ("reference", "liggghts", "yade")
 KEYS = {
     "base_scene", "description", "assumptions", "engines", "seeds", "engine_seeds", "overrides",
-    "frequencies", "gamma", "cycles", "rows_per_cycle",
+    "frequencies", "gamma", "cycles", "rows_per_cycle", "resonance", "engine_frequencies",
 }  # fmt: skip
+RESONANCE_KEYS = {
+    "force", "frequencies", "cycles", "rows_per_cycle", "overrides", "empty", "engines", "seeds", "engine_seeds",
+}  # fmt: skip
+RESONANCE_PREFIX = "res_"
 FORCED_METRICS = ("effective_mass", "effective_damping", "effective_mass_ratio", "energy_per_cycle", "loss_factor")
 
 
@@ -53,6 +73,33 @@ class ForcedCase:
 
 
 @dataclass(frozen=True)
+class ResonanceCase:
+    """One frequency f (Hz) of the force-driven sweep, with the fill or without it."""
+
+    frequency: float
+    fill: bool
+
+    @property
+    def name(self) -> str:
+        return f"{RESONANCE_PREFIX}{'fill' if self.fill else 'empty'}_f{value_label(self.frequency)}"
+
+
+@dataclass(frozen=True)
+class Resonance:
+    """The force-driven sweep of a forced study (see the module docstring)."""
+
+    force: float
+    cases: dict[str, ResonanceCase]
+    engines: tuple[str, ...]
+    seeds: tuple[int, ...]
+    engine_seeds: dict = field(default_factory=dict)
+    overrides: dict = field(default_factory=dict)
+    empty: dict = field(default_factory=dict)
+    cycles: int = 16
+    rows_per_cycle: int = 50
+
+
+@dataclass(frozen=True)
 class ForcedStudy:
     path: Path
     base: Path
@@ -63,9 +110,63 @@ class ForcedStudy:
     overrides: dict = field(default_factory=dict)
     cycles: int = 8
     rows_per_cycle: int = 100
+    resonance: Resonance | None = None
+    engine_frequencies: dict = field(default_factory=dict)  # engine -> the frequencies it runs (default: all)
+
+    @property
+    def resonance_cases(self) -> dict[str, ResonanceCase]:
+        return self.resonance.cases if self.resonance else {}
+
+    @property
+    def all_cases(self) -> list[str]:
+        """Every case name: the prescribed-motion cases and the resonance sweep's."""
+        return [*self.cases, *self.resonance_cases]
+
+    def _resonance_overrides(self, name: str, seed: int, start: tuple[float, float]) -> dict:
+        res, c = required(self.resonance, "resonance"), self.resonance_cases[name]
+        drive = {
+            "container.excitation": {
+                "kind": "force",
+                "amplitude": res.force,
+                "frequency": c.frequency,
+                "initial_displacement": start[0],
+                "initial_velocity": start[1],
+            },
+            "numerics.duration": (res.cycles + 1.0 / res.rows_per_cycle) / c.frequency,
+            "numerics.output_interval": 1.0 / (c.frequency * res.rows_per_cycle),
+        }
+        layers = [self.overrides, res.overrides, drive]
+        if not c.fill:
+            # the one floating sphere at the box's centre at the release
+            lz = self._box_height(name)
+            layers += [res.empty, {"particles.positions": [[start[0], 0.0, lz / 2]]}]
+        return compose(*layers, {SEED_KEY: int(seed)})
+
+    def _box_scene(self) -> Scene:
+        """The resonance sweep's box with its fill (study and sweep overrides), driven at the
+        first frequency: what its box's M, k, C and height are read from."""
+        res = required(self.resonance, "resonance")
+        first = next(iter(res.cases.values())).frequency
+        drive = {"container.excitation.amplitude": res.force, "container.excitation.frequency": first}
+        return case_scene(self.base, compose(self.overrides, res.overrides, drive))
+
+    def _box_height(self, name: str) -> float:
+        return float(self._box_scene().container.inner_size[2])
+
+    def steady_start(self, name: str) -> tuple[float, float]:
+        """(X(0), V(0)) of the empty box's steady orbit at the case's frequency."""
+        res, c = required(self.resonance, "resonance"), self.resonance_cases[name]
+        box = self._box_scene().container
+        k, m = required(box.stiffness, "resonance.overrides container.stiffness"), required(box.mass, "container.mass")
+        damper = box.damper or 0.0
+        w = 2 * math.pi * c.frequency
+        amp, phi = steady_amplitude(res.force, k, m, damper, w), steady_phase(k, m, damper, w)
+        return -amp * math.sin(phi), amp * w * math.cos(phi)
 
     def case_overrides(self, name: str, seed: int) -> dict:
         """The study's overrides, then the drive of case `name` and the seed."""
+        if name in self.resonance_cases:
+            return self._resonance_overrides(name, seed, self.steady_start(name))
         c = self.cases[name]
         drive = {
             "container.excitation.amplitude": c.amplitude,
@@ -80,23 +181,123 @@ class ForcedStudy:
         return case_scene(self.base, self.case_overrides(name, seed))
 
     def runs(self, engines: list[str] | None = None) -> list[tuple[str, str, int]]:
-        """(case, engine, seed) of every run: each engine on its first engine_seeds seeds."""
+        """(case, engine, seed) of every prescribed-motion run: each engine on its first
+        engine_seeds seeds, at its engine_frequencies (all when not given)."""
         use = [e for e in self.engines if engines is None or e in engines]
         return [
-            (c, e, s) for c in self.cases for e in use for s in self.seeds[: self.engine_seeds.get(e, len(self.seeds))]
+            (c, e, s)
+            for c, case in self.cases.items()
+            for e in use
+            if case.frequency in self.engine_frequencies.get(e, [case.frequency])
+            for s in self.seeds[: self.engine_seeds.get(e, len(self.seeds))]
         ]
 
+    def resonance_runs(self, engines: list[str] | None = None) -> list[tuple[str, str, int]]:
+        """(case, engine, seed) of every run of the resonance sweep (its own engines and
+        seeds; the empty box, not chaotic, on each engine's first seed only)."""
+        res = self.resonance
+        if res is None:
+            return []
+        use = [e for e in res.engines if engines is None or e in engines]
+        out = []
+        for name, c in res.cases.items():
+            for e in use:
+                seeds = res.seeds[: res.engine_seeds.get(e, len(res.seeds))] if c.fill else res.seeds[:1]
+                out += [(name, e, s) for s in seeds]
+        return out
 
-def _numbers(raw: dict, key: str, path: Path) -> list[float]:
+    def natural_frequencies(self) -> dict[str, float]:
+        """Hz: of the box alone, sqrt(k / M) / (2 pi), and with its fill moving rigidly with it,
+        sqrt(k / (M + m_fill)) / (2 pi) (the resonance sweep's box; see the module docstring)."""
+        sc = self._box_scene()
+        k, m = required(sc.container.stiffness, "container.stiffness"), required(sc.container.mass, "container.mass")
+        return {"box": natural_frequency(k, m), "with_fill": natural_frequency(k, m + sc.particles.total_mass)}
+
+
+def _numbers(raw: dict, key: str, path: Path, where: str = "") -> list[float]:
     values = raw.get(key)
     if not isinstance(values, list) or not values:
-        raise ForcedStudyError(f"forced study {path}: `{key}` must be a non-empty list of numbers (got {values!r})")
-    out = []
-    for v in values:
-        if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) or v <= 0:
-            raise ForcedStudyError(f"forced study {path}: `{key}` holds {v!r}; allowed: finite numbers > 0")
-        out.append(float(v))
+        raise ForcedStudyError(
+            f"forced study {path}: `{where}{key}` must be a non-empty list of numbers (got {values!r})"
+        )
+    return [_positive(v, where + key, path) for v in values]
+
+
+def _positive(v: object, key: str, path: Path) -> float:
+    if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) or v <= 0:
+        raise ForcedStudyError(f"forced study {path}: `{key}` holds {v!r}; allowed: finite numbers > 0")
+    return float(v)
+
+
+def _engines(raw: dict, path: Path, where: str = "") -> tuple[str, ...]:
+    engines = tuple(raw.get("engines") or ENGINES)
+    bad = [e for e in engines if e not in ENGINES]
+    if bad:
+        raise ForcedStudyError(f"forced study {path}: {where}engines {bad} unknown; allowed: {list(ENGINES)}")
+    return engines
+
+
+def _count(raw: dict, key: str, default: int, least: int, path: Path, where: str = "") -> int:
+    v = raw.get(key, default)
+    if isinstance(v, bool) or not isinstance(v, int) or v < least:
+        raise ForcedStudyError(f"forced study {path}: `{where}{key}` = {v!r}; allowed: an integer >= {least}")
+    return int(v)
+
+
+def _engine_frequencies(raw: dict, engines: tuple[str, ...], path: Path) -> dict[str, list[float]]:
+    """`engine_frequencies: {engine: [f, ...]}`: an engine run at some of the study's
+    frequencies only; ForcedStudyError naming the engine or frequency that is not the study's."""
+    given = raw.get("engine_frequencies") or {}
+    if not isinstance(given, dict):
+        raise ForcedStudyError(f"forced study {path}: `engine_frequencies` must map engines to lists of frequencies")
+    study = _numbers(raw, "frequencies", path)
+    out = {}
+    for engine in given:
+        if engine not in engines:
+            raise ForcedStudyError(
+                f"forced study {path}: `engine_frequencies` names {engine!r}, not an engine of the study {list(engines)}"
+            )
+        fs = _numbers(given, engine, path, "engine_frequencies.")
+        bad = [f for f in fs if f not in study]
+        if bad:
+            raise ForcedStudyError(
+                f"forced study {path}: `engine_frequencies.{engine}` holds {bad}, not among the study's frequencies {study}"
+            )
+        out[engine] = fs
     return out
+
+
+def _resonance(raw: object, path: Path) -> Resonance:
+    """The `resonance:` block; ForcedStudyError naming `resonance.<key>` for bad input."""
+    if not isinstance(raw, dict):
+        raise ForcedStudyError(f"forced study {path}: `resonance` must be a mapping (got {raw!r})")
+    unknown = sorted(set(raw) - RESONANCE_KEYS)
+    if unknown:
+        raise ForcedStudyError(
+            f"forced study {path}: unknown keys {unknown} in `resonance`; allowed: {sorted(RESONANCE_KEYS)}"
+        )
+    for key in ("force", "frequencies", "empty"):
+        if key not in raw:
+            raise ForcedStudyError(f"forced study {path}: `resonance.{key}` is required")
+    for key in ("overrides", "empty"):
+        if not isinstance(raw.get(key) or {}, dict):
+            raise ForcedStudyError(f"forced study {path}: `resonance.{key}` must be a mapping of scene overrides")
+    cases = {}
+    for f in _numbers(raw, "frequencies", path, "resonance."):
+        for fill in (True, False):
+            c = ResonanceCase(f, fill)
+            cases[c.name] = c
+    return Resonance(
+        force=_positive(raw["force"], "resonance.force", path),
+        cases=cases,
+        engines=_engines(raw, path, "resonance."),
+        seeds=tuple(int(s) for s in raw.get("seeds") or [1]),
+        engine_seeds=dict(raw.get("engine_seeds") or {}),
+        overrides=dict(raw.get("overrides") or {}),
+        empty=dict(raw["empty"]),
+        cycles=_count(raw, "cycles", 16, 4, path, "resonance."),
+        rows_per_cycle=_count(raw, "rows_per_cycle", 50, 8, path, "resonance."),
+    )
 
 
 def load_study(path: str | Path) -> ForcedStudy:
@@ -109,20 +310,14 @@ def load_study(path: str | Path) -> ForcedStudy:
     base = path.parent / str(raw.get("base_scene", ""))
     if not base.is_file():
         raise ForcedStudyError(f"forced study {path}: base_scene {raw.get('base_scene')!r} is not a file")
-    engines = tuple(raw.get("engines") or ENGINES)
-    bad = [e for e in engines if e not in ENGINES]
-    if bad:
-        raise ForcedStudyError(f"forced study {path}: engines {bad} unknown; allowed: {list(ENGINES)}")
+    engines = _engines(raw, path)
     seeds = tuple(int(s) for s in raw.get("seeds") or [1])
     cases = {}
     for f in _numbers(raw, "frequencies", path):
         for g in _numbers(raw, "gamma", path):
             c = ForcedCase(f, g)
             cases[c.name] = c
-    for key, default, least in (("cycles", 8, 2), ("rows_per_cycle", 100, 8)):
-        v = raw.get(key, default)
-        if isinstance(v, bool) or not isinstance(v, int) or v < least:
-            raise ForcedStudyError(f"forced study {path}: `{key}` = {v!r}; allowed: an integer >= {least}")
+    cycles, rows = _count(raw, "cycles", 8, 2, path), _count(raw, "rows_per_cycle", 100, 8, path)
     study = ForcedStudy(
         path=path,
         base=base,
@@ -131,10 +326,14 @@ def load_study(path: str | Path) -> ForcedStudy:
         seeds=seeds,
         engine_seeds=dict(raw.get("engine_seeds") or {}),
         overrides=dict(raw.get("overrides") or {}),
-        cycles=int(raw.get("cycles", 8)),
-        rows_per_cycle=int(raw.get("rows_per_cycle", 100)),
+        cycles=cycles,
+        rows_per_cycle=rows,
+        resonance=_resonance(raw["resonance"], path) if "resonance" in raw else None,
+        engine_frequencies=_engine_frequencies(raw, engines, path),
     )
     study.scene(next(iter(cases)), seeds[0])  # a bad override is refused here, naming the field
+    for name in list(study.resonance_cases)[:2]:  # the first frequency, with and without the fill
+        study.scene(name, seeds[0])
     return study
 
 
@@ -165,3 +364,70 @@ def summary(runs: pd.DataFrame) -> pd.DataFrame:
         out[f"{m}_mean"] = grouped[m].mean().to_numpy()
         out[f"{m}_std"] = grouped[m].std(ddof=1).fillna(0.0).to_numpy() if len(runs) else np.array([])
     return out.sort_values(["engine", "frequency", "gamma"]).reset_index(drop=True)
+
+
+def resonance_row(study: ForcedStudy, case: str, engine: str, seed: int, metrics: dict) -> dict:
+    """One row of the resonance runs table: the drive, the steady amplitude and phase (NaN
+    if the run has none) and the empty box's closed form at the frequency."""
+    res, c = required(study.resonance, "resonance"), study.resonance_cases[case]
+    steady = metrics.get("steady") or {}
+    x0, v0 = study.steady_start(case)
+    w = 2 * math.pi * c.frequency
+    return {
+        "case": case,
+        "engine": engine,
+        "seed": seed,
+        "frequency": c.frequency,
+        "fill": "with" if c.fill else "without",
+        "force": res.force,
+        "amplitude": steady.get("amplitude", math.nan),
+        "phase": steady.get("phase", math.nan),
+        "fit_residual": steady.get("fit_residual", math.nan),
+        "cycles": steady.get("cycles", 0),
+        "closed_form_empty": math.hypot(x0, v0 / w),
+        "balance_residual_max": metrics.get("balance_residual_max", math.nan),
+    }
+
+
+def resonance_summary(runs: pd.DataFrame) -> pd.DataFrame:
+    """Seed mean and standard deviation of the steady amplitude and phase per frequency,
+    fill and engine."""
+    keys = ["engine", "fill", "frequency"]
+    grouped = runs.groupby(keys, sort=False)
+    out = grouped.size().rename("seeds").reset_index()
+    for m in ("amplitude", "phase"):
+        out[f"{m}_mean"] = grouped[m].mean().to_numpy()
+        out[f"{m}_std"] = grouped[m].std(ddof=1).fillna(0.0).to_numpy() if len(runs) else np.array([])
+    out["closed_form_empty"] = grouped["closed_form_empty"].first().to_numpy()
+    return out.sort_values(keys).reset_index(drop=True)
+
+
+def amplitude_reduction_table(summary: pd.DataFrame, natural: dict[str, float]) -> pd.DataFrame:
+    """Per engine: the resonant peak of the swept steady amplitude with and without the
+    fill (the largest seed mean over the frequencies, and where), and the fill's reduction
+    of it, 1 - X_with / X_without (results.forced.amplitude_reduction), with its standard
+    error over the filled peak's seeds; the natural frequencies beside them."""
+    rows = []
+    for engine, d in summary.groupby("engine", sort=False):
+        with_, without = d[d["fill"] == "with"], d[d["fill"] == "without"]
+        if with_.empty or without.empty:
+            continue
+        pw = with_.iloc[int(np.argmax(with_["amplitude_mean"].to_numpy()))]
+        pe = without.iloc[int(np.argmax(without["amplitude_mean"].to_numpy()))]
+        n = int(pw["seeds"])
+        rows.append(
+            {
+                "engine": engine,
+                "peak_with": pw["amplitude_mean"],
+                "peak_with_frequency": pw["frequency"],
+                "peak_with_seeds": n,
+                "peak_with_se": pw["amplitude_std"] / math.sqrt(n) if n > 1 else math.nan,
+                "peak_without": pe["amplitude_mean"],
+                "peak_without_frequency": pe["frequency"],
+                "reduction": amplitude_reduction(pw["amplitude_mean"], pe["amplitude_mean"]),
+                "reduction_se": pw["amplitude_std"] / math.sqrt(n) / pe["amplitude_mean"] if n > 1 else math.nan,
+                "natural_frequency_box": natural["box"],
+                "natural_frequency_with_fill": natural["with_fill"],
+            }
+        )
+    return pd.DataFrame(rows)

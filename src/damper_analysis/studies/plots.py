@@ -522,6 +522,37 @@ def forced_plot(summary: pd.DataFrame, out: str | Path) -> None:
     _save(fig, out)
 
 
+def frequency_response_plot(summary: pd.DataFrame, reduction: pd.DataFrame, out: str | Path) -> None:
+    """The force-driven box's steady amplitude versus frequency, with particles (filled
+    markers) and without (open), per engine, seed mean with std bars
+    (results/summary/forced_resonance.csv); the empty box's closed form (line, the
+    table's closed_form_empty) and the natural frequencies of the box alone and with its
+    fill locked (dotted, results/summary/forced_amplitude_reduction.csv)."""
+    fig, ax = plt.subplots(figsize=(7, 4.2))
+    for (engine, fill), d in summary.groupby(["engine", "fill"], sort=False):
+        d = d.sort_values("frequency")
+        with_fill = fill == "with"
+        ax.errorbar(
+            d["frequency"], 1e3 * d["amplitude_mean"], yerr=1e3 * d["amplitude_std"], color=_color(str(engine)),
+            marker="o" if with_fill else "s", mfc=_color(str(engine)) if with_fill else "none", ms=5, lw=1,
+            capsize=2, ls="-" if with_fill else "--", label=f"{engine}, {'with' if with_fill else 'without'} particles",
+        )  # fmt: skip
+    empty = summary[summary["fill"] == "without"].drop_duplicates("frequency").sort_values("frequency")
+    ax.plot(empty["frequency"], 1e3 * empty["closed_form_empty"], color="0.3", lw=0.8, label="empty box, closed form")
+    if not reduction.empty:
+        r = reduction.iloc[0]
+        for f, text in ((r["natural_frequency_box"], "box alone"), (r["natural_frequency_with_fill"], "fill locked")):
+            ax.axvline(f, color="0.5", ls=":", lw=1)
+            ax.text(f, ax.get_ylim()[1] * 0.97, f" {text}\n {f:.2f} Hz", fontsize=7, va="top", color="0.4")
+        notes = ", ".join(f"{e}: {100 * v:.0f} %" for e, v in zip(reduction["engine"], reduction["reduction"]))
+        ax.set_title(f"Frequency response with and without particles (peak reduction {notes})", fontsize=9)
+    ax.set_xlabel("drive frequency (Hz)")
+    ax.set_ylabel("steady amplitude X (mm)")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7)
+    _save(fig, out)
+
+
 def damping_plot(metrics: dict, info: dict, study: str, engines: list[str], out: str | Path) -> None:
     """Equivalent damping ratio and log decrement per cycle versus amplitude (the metrics'
     `amplitude`, `damping_ratio`, `log_decrement`, between successive half-cycle peaks),
