@@ -98,6 +98,23 @@ def test_a_sphere_rolls_below_and_slips_above_3_5_mu_g(engine, tmp_path):
     assert above["loss_factor"] > 2 * max(below["loss_factor"], 1e-4)
 
 
+def test_the_steady_fit_recovers_amplitude_and_lag_past_a_skipped_transient():
+    from damper_analysis.results.forced import amplitude_reduction, steady_response
+
+    f, amp, lag = 9.0, 3e-3, 1.06
+    w = 2 * math.pi * f
+    t = np.arange(0.0, 7.2 / f, 1.0 / (f * 50))
+    # the steady response plus a start transient decaying at zeta omega_n = 12.6 /s
+    x = amp * np.sin(w * t - lag) + 2e-3 * np.exp(-12.6 * t) * np.cos(63.0 * t)
+    r = steady_response(t, x, f, skip=4)
+    assert r.cycles == 3
+    # what is left of the transient after 4 periods, 2e-3 exp(-5.6) = 7e-6, is 2e-3 of amp
+    assert r.amplitude == pytest.approx(amp, rel=3e-3) and r.phase == pytest.approx(lag, rel=3e-3)
+    wrong = steady_response(t, x, f, skip=0)  # fitting the transient too: off by more than 1 %
+    assert abs(wrong.amplitude / amp - 1) > 0.01 or abs(wrong.phase / lag - 1) > 0.01
+    assert amplitude_reduction(1.0e-3, 4.0e-3) == pytest.approx(0.75)
+
+
 # --- the force-driven box, its fill absent, every engine ----------------------------------------
 
 # The start transient decays as exp(-zeta omega_n t) (zeta = 0.2 in driven_box.yaml); the fit
