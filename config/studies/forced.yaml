@@ -19,7 +19,7 @@ assumptions:
   resonance.container.damper: 0.25 N s/m, damping ratio 2 %, a lightly damped structure (resonant amplification 25) of the kind a particle damper is added to
   resonance.cycles: 16 periods, the steady amplitude fitted over the last 8 (the filled box settles from the empty box's orbit to within 2 % of its own in about 8, measured at 9.3 Hz)
   resonance.engines: the reference only, 2 seeds, and 5 frequencies, for the CPU budget (the engines' agreement on the driven box is tests/test_forced.py's, on the fill's force the Gamma sweep's)
-  resonance.empty: one 4 mm sphere of a soft made-up material (E 1e7 Pa) floating at the box's centre without gravity, never reached by a wall (the box's amplitude stays below the 18 mm gap), so the box is without its fill; only its time step matters
+  resonance.empty: one 4 mm sphere of a soft made-up material (E 1e8 Pa, 1e7 Pa after the study's softening; LIGGGHTS refuses below 5e6) floating at the box's centre without gravity, never reached by a wall (the box's amplitude stays below the 18 mm gap), so the box is without its fill; only its time step matters
 engines: [reference, liggghts, yade]
 seeds: [1, 2, 3]
 engine_seeds: {liggghts: 2, yade: 1}   # the CPU budget: YADE's agreement judged by the others' spread
@@ -54,6 +54,6 @@ resonance:
                 excitation: {kind: force, amplitude: null, frequency: null}}
     effects: {damper: true}
   empty:
-    particles: {material: {name: soft_fill, E: 1.0e7, nu: 0.3, density: 1000.0}, diameter: 0.004, count: null}
+    particles: {material: {name: soft_fill, E: 1.0e8, nu: 0.3, density: 1000.0}, diameter: 0.004, count: null}
     effects: {gravity: false, settling: false}
     numerics.settling_time: null

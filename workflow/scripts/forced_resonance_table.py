@@ -21,7 +21,7 @@ with logged(sm):
     runs.to_csv(sm.output.runs, index=False)
     table = resonance_summary(runs)
     table.to_csv(sm.output.summary, index=False)
-    reduction = amplitude_reduction_table(table, study.natural_frequencies())
+    reduction = amplitude_reduction_table(table, study.natural_frequencies(), study.resonance_box())
     reduction.to_csv(sm.output.reduction, index=False)
     print(table.to_string())
     print(reduction.to_string())

@@ -21,7 +21,8 @@ gamma: [0.1, 2.0]
 cycles: 3
 rows_per_cycle: 50
 # The resonance sweep's tiny version: one frequency near the filled box's resonance, with
-# and without the 12 spheres, 6 periods (the steady fit takes the last 3), every engine.
+# and without the 12 spheres, 6 periods (the steady fit takes the last 3), every engine. The
+# empty box's sphere: E 1e9 Pa, 1e7 after the E x 0.01 softening (LIGGGHTS refuses below 5e6).
 resonance:
   force: 0.06
   frequencies: [9.5]
@@ -34,6 +35,6 @@ resonance:
                 excitation: {kind: force, amplitude: null, frequency: null}}
     effects: {damper: true}
   empty:
-    particles: {material: {name: soft_fill, E: 1.0e7, nu: 0.3, density: 1000.0}, diameter: 0.004, count: null}
+    particles: {material: {name: soft_fill, E: 1.0e9, nu: 0.3, density: 1000.0}, diameter: 0.004, count: null}
     effects: {gravity: false, settling: false}
     numerics.settling_time: null

@@ -213,6 +213,16 @@ class ForcedStudy:
         k, m = required(sc.container.stiffness, "container.stiffness"), required(sc.container.mass, "container.mass")
         return {"box": natural_frequency(k, m), "with_fill": natural_frequency(k, m + sc.particles.total_mass)}
 
+    def resonance_box(self) -> dict[str, float]:
+        """The swept box: mass M (kg), stiffness k (N/m), damper C (N s/m; 0 when off), F0 (N)."""
+        c = self._box_scene().container
+        return {
+            "mass": required(c.mass, "container.mass"),
+            "stiffness": required(c.stiffness, "container.stiffness"),
+            "damper": c.damper or 0.0,
+            "force": required(self.resonance, "resonance").force,
+        }
+
 
 def _numbers(raw: dict, key: str, path: Path, where: str = "") -> list[float]:
     values = raw.get(key)
@@ -402,11 +412,14 @@ def resonance_summary(runs: pd.DataFrame) -> pd.DataFrame:
     return out.sort_values(keys).reset_index(drop=True)
 
 
-def amplitude_reduction_table(summary: pd.DataFrame, natural: dict[str, float]) -> pd.DataFrame:
+def amplitude_reduction_table(
+    summary: pd.DataFrame, natural: dict[str, float], box: dict[str, float] | None = None
+) -> pd.DataFrame:
     """Per engine: the resonant peak of the swept steady amplitude with and without the
     fill (the largest seed mean over the frequencies, and where), and the fill's reduction
     of it, 1 - X_with / X_without (results.forced.amplitude_reduction), with its standard
-    error over the filled peak's seeds; the natural frequencies beside them."""
+    error over the filled peak's seeds; the natural frequencies and the box (`box_mass`,
+    `box_stiffness`, `box_damper`, `box_force`, from ForcedStudy.resonance_box) beside them."""
     rows = []
     for engine, d in summary.groupby("engine", sort=False):
         with_, without = d[d["fill"] == "with"], d[d["fill"] == "without"]
@@ -428,6 +441,7 @@ def amplitude_reduction_table(summary: pd.DataFrame, natural: dict[str, float]) 
                 "reduction_se": pw["amplitude_std"] / math.sqrt(n) / pe["amplitude_mean"] if n > 1 else math.nan,
                 "natural_frequency_box": natural["box"],
                 "natural_frequency_with_fill": natural["with_fill"],
+                **{f"box_{k}": v for k, v in (box or {}).items()},
             }
         )
     return pd.DataFrame(rows)

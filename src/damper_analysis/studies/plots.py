@@ -525,8 +525,8 @@ def forced_plot(summary: pd.DataFrame, out: str | Path) -> None:
 def frequency_response_plot(summary: pd.DataFrame, reduction: pd.DataFrame, out: str | Path) -> None:
     """The force-driven box's steady amplitude versus frequency, with particles (filled
     markers) and without (open), per engine, seed mean with std bars
-    (results/summary/forced_resonance.csv); the empty box's closed form (line, the
-    table's closed_form_empty) and the natural frequencies of the box alone and with its
+    (results/summary/forced_resonance.csv); the empty box's closed form (line, from the
+    box columns of the reduction table) and the natural frequencies of the box alone and with its
     fill locked (dotted, results/summary/forced_amplitude_reduction.csv)."""
     fig, ax = plt.subplots(figsize=(7, 4.2))
     for (engine, fill), d in summary.groupby(["engine", "fill"], sort=False):
@@ -537,8 +537,16 @@ def frequency_response_plot(summary: pd.DataFrame, reduction: pd.DataFrame, out:
             marker="o" if with_fill else "s", mfc=_color(str(engine)) if with_fill else "none", ms=5, lw=1,
             capsize=2, ls="-" if with_fill else "--", label=f"{engine}, {'with' if with_fill else 'without'} particles",
         )  # fmt: skip
-    empty = summary[summary["fill"] == "without"].drop_duplicates("frequency").sort_values("frequency")
-    ax.plot(empty["frequency"], 1e3 * empty["closed_form_empty"], color="0.3", lw=0.8, label="empty box, closed form")
+    if not reduction.empty and "box_mass" in reduction:
+        from damper_analysis.model.derived import steady_amplitude
+
+        b = reduction.iloc[0]
+        fs = np.linspace(summary["frequency"].min(), summary["frequency"].max(), 400)
+        xs = [
+            steady_amplitude(b["box_force"], b["box_stiffness"], b["box_mass"], b["box_damper"], 2 * np.pi * f)
+            for f in fs
+        ]
+        ax.plot(fs, 1e3 * np.asarray(xs), color="0.3", lw=0.8, label="empty box, closed form")
     if not reduction.empty:
         r = reduction.iloc[0]
         for f, text in ((r["natural_frequency_box"], "box alone"), (r["natural_frequency_with_fill"], "fill locked")):
