@@ -321,3 +321,14 @@ def test_harmonic_forcing_moves_the_mesh_as_prescribed(tmp_path):
     diss = t.e_diss_total.to_numpy()
     assert np.max(np.maximum.accumulate(diss) - diss) < 1e-4 * work[-1]
     assert "e_box_kin" not in t and "e_spring" not in t
+
+
+def test_drive_term_only_in_a_force_driven_deck():
+    # the drive is one piece: a force-driven box gets F0 sin(omega step dt) in its force and
+    # its power in the integrals; a free decay has neither (the effect off leaves no trace)
+    text = deck("driven_box")
+    omega = 2 * math.pi * 9.0
+    assert f"+0.5*sin({omega}*step*dt)-c_wall_force" in text
+    assert f"variable p_input equal 0.5*sin({omega}*step*dt)*vx[" in text and "v_p_input" in text
+    free = deck("baseline")
+    assert "sin(" not in free and "p_input" not in free

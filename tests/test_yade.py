@@ -251,3 +251,10 @@ def test_failed_run_quotes_yade_and_writes_no_trace(tmp_path):
     assert err.value.log == tmp_path / "yade.log" and err.value.log.is_file()
     assert "log:" in str(err.value)
     assert not (tmp_path / "trace.csv").exists() and not (tmp_path / "trace.json").exists()
+
+
+def test_drive_piece_only_in_a_force_driven_script(tmp_path):
+    driven = script("driven_box", tmp_path)
+    assert "f += drive_force(n)" in driven and "F0 = 0.5" in driven and "('e_input', drive_work" in driven
+    free = script("baseline", tmp_path)
+    assert "drive_force" not in free and "e_input" not in free
