@@ -127,7 +127,11 @@ def test_tiny_forced_study_on_every_engine(tmp_path):
     assert len(res) == 2 * 3
     empty, filled = res[res["fill"] == "without"], res[res["fill"] == "with"]
     assert empty["amplitude"].to_numpy() == pytest.approx(empty["closed_form_empty"].to_numpy(), rel=0.01)
-    assert (filled["amplitude"] > 0).all() and (filled["cycles"] == 3).all()
+    assert (filled["cycles"] == 3).all()
+    # 12 lone spheres in Coulomb slip are not chaotic: the engines' filled amplitudes agree
+    # (measured to 1.6e-4; 1.370 mm against the empty box's 1.299 mm at 9.5 Hz, just below
+    # this light fill's locked natural frequency 9.91 Hz, so the fill's mass raises it)
+    assert filled["amplitude"].to_numpy() == pytest.approx(filled["amplitude"].iloc[0], rel=0.01)
     reduction = pd.read_csv(tmp_path / "results" / "summary" / "forced_amplitude_reduction.csv")
     assert set(reduction["engine"]) == {"reference", "liggghts", "yade"}
     assert (tmp_path / "results" / "report" / "forced_frequency_response.png").stat().st_size > 10_000

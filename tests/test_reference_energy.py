@@ -304,6 +304,7 @@ def test_absent_effects_have_no_columns_and_no_compiled_code():
         "friction": False,
         "rolling": False,
         "damper": False,
+        "drive": False,
         "box_motion": "fixed",
         "settling": False,
     }
