@@ -8,7 +8,7 @@ short duration; printed: per engine, the energy dissipated by each mechanism (fr
 E0), the balance residual, and the box motion's rms difference from the reference's
 (fraction of the initial amplitude).
 
-    .venv/bin/python bench/engine_ladder.py [--duration 0.1] [--engines reference liggghts yade]
+    .venv/bin/python bench/engine_ladder.py [--duration 0.1] [--engines reference liggghts yade] [--rungs 2 3]
 """
 
 from __future__ import annotations
@@ -63,8 +63,11 @@ def main() -> None:
     ap.add_argument("--duration", type=float, default=0.1, help="s of decay per rung (settling as the scene's)")
     ap.add_argument("--settling", type=float, default=0.02, help="s of settling for the fill rungs")
     ap.add_argument("--engines", nargs="+", default=["reference", "liggghts", "yade"])
+    ap.add_argument("--rungs", nargs="+", type=int, help="run only these rungs (1 = one sphere, ...; default all)")
     args = ap.parse_args()
-    for rung, (name, over) in RUNGS.items():
+    for k, (rung, (name, over)) in enumerate(RUNGS.items(), start=1):
+        if args.rungs and k not in args.rungs:
+            continue
         numerics = {"duration": args.duration}
         if name == "baseline" and "settling_time" not in over.get("numerics", {}):
             numerics["settling_time"] = args.settling

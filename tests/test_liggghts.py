@@ -222,6 +222,27 @@ def test_one_particle_box_agrees_with_reference_solver(tmp_path):
 
 @pytest.mark.engine
 @needs_liggghts
+def test_trace_ends_at_the_run_end_off_the_row_grid(tmp_path):
+    """A run whose last step is off the row grid still ends with a row at its last step,
+    as on the other engines: the deck used to print rows on the grid only, so its trace
+    stopped up to a row early and its final tallies were an interval behind the
+    reference's (the ladder's 0.02 s rung without settling: damper -10 %, total -18 %,
+    box motion equal to 1e-12). Measured now: the damper tally at the end equal to the
+    reference's to 2e-5 (the same box motion, integrated trapezoidally by both); asked 1e-3."""
+    sc = scene("one_particle_box", {"effects": {"damper": True}, "container": {"damper": 0.06},
+                                    "numerics": {"duration": 0.0203}})  # fmt: skip
+    plan = LiggghtsEngine().plan(sc)
+    assert plan.run_steps % plan.output_every != 0  # the case this test is about
+    lig = LiggghtsEngine().run(sc, tmp_path / "liggghts")
+    ref = get_engine("reference").run(sc, tmp_path / "reference")
+    assert len(lig.table) == len(ref.table) == plan.run_steps // plan.output_every + 2
+    assert lig.table.t.iloc[-1] == pytest.approx(plan.run_steps * plan.dt, rel=1e-12)
+    assert lig.table.e_diss_damper.iloc[-1] > 0
+    assert lig.table.e_diss_damper.iloc[-1] == pytest.approx(ref.table.e_diss_damper.iloc[-1], rel=1e-3)
+
+
+@pytest.mark.engine
+@needs_liggghts
 def test_baseline_energy_balance_and_decay_metrics(tmp_path):
     """The baseline (70 spheres, friction, damper, settling), one period after release."""
     sc = scene("baseline", BASELINE_SHORT)

@@ -100,8 +100,7 @@ class RunPlan:
     """Everything a run is computed from, resolved once: the scene, its derived numbers
     (the checked time step), the one packing every engine starts from, the options, and
     the steps and rows. A row is written every `output_every` steps from the release;
-    `rows` is how many the engine writes (engines differ on the row of a last, partial
-    interval)."""
+    `rows` is how many the engine writes (every engine ends with a row at the last step)."""
 
     scene: Scene
     derived: Derived
@@ -126,11 +125,6 @@ class RunPlan:
 def rows_with_last(steps: int, every: int) -> int:
     """Rows at 0, every, 2 every, ... and one more at the last step if it is not on that grid."""
     return steps // every + 1 + (1 if steps % every else 0)
-
-
-def rows_on_grid(steps: int, every: int) -> int:
-    """Rows at 0, every, 2 every, ... up to the last step."""
-    return steps // every + 1
 
 
 @dataclass

@@ -29,9 +29,9 @@ from damper_analysis.engines.base import (
     Option,
     Parsed,
     RunPlan,
-    rows_on_grid,
 )
 from damper_analysis.engines.liggghts.deck import (
+    CONTACTS_LAST,
     CONTACTS_PP,
     CONTACTS_PW,
     DATA,
@@ -121,13 +121,10 @@ class LiggghtsEngine(ProcessEngine):
         TIMEOUT,
         MAX_OVERLAP,
     )
-    outputs = (DECK, DATA, MESH, ROWS, CONTACTS_PP, CONTACTS_PW, FINAL, OVERLAP, LOG, POST)
+    outputs = (DECK, DATA, MESH, ROWS, CONTACTS_PP, CONTACTS_PW, *CONTACTS_LAST.values(), FINAL, OVERLAP, LOG, POST)
 
     def version(self) -> str:
         return liggghts_version()
-
-    def rows(self, steps: int, every: int) -> int:
-        return rows_on_grid(steps, every)  # fix print writes on multiples of its period only
 
     def write_inputs(self, plan: RunPlan, outdir: Path) -> Path:
         return write_deck(plan, outdir)

@@ -23,6 +23,8 @@ MESH = "container.stl"
 ROWS = "rows.txt"
 CONTACTS_PP = "contacts_pp.dump"
 CONTACTS_PW = "contacts_pw.dump"
+# the contacts at the last step when it is off the row grid (output.j2)
+CONTACTS_LAST = {CONTACTS_PP: "contacts_pp_last.dump", CONTACTS_PW: "contacts_pw_last.dump"}
 FINAL = "final_particles.dump"
 
 # fix check/timestep/gran thresholds: the customary DEM limits (dt below 20 % of the
@@ -48,6 +50,8 @@ def context(plan: RunPlan) -> dict:
         "rows_file": ROWS,
         "contacts_pp_file": CONTACTS_PP,
         "contacts_pw_file": CONTACTS_PW,
+        "contacts_pp_last_file": CONTACTS_LAST[CONTACTS_PP],
+        "contacts_pw_last_file": CONTACTS_LAST[CONTACTS_PW],
         "final_file": FINAL,
         "effects": fx.model_dump(),
         "n_particles": pk.n,

@@ -33,7 +33,7 @@ import numpy as np
 import pandas as pd
 
 from damper_analysis.engines.base import EngineError, RunPlan
-from damper_analysis.engines.liggghts.deck import CONTACTS_PP, CONTACTS_PW, FINAL, ROWS
+from damper_analysis.engines.liggghts.deck import CONTACTS_LAST, CONTACTS_PP, CONTACTS_PW, FINAL, ROWS
 from damper_analysis.engines.liggghts.effects import OVERLAP, active, max_overlap_doc, time_integral
 from damper_analysis.model.contact_law import pair
 from damper_analysis.model.packing import Packing
@@ -194,7 +194,11 @@ def build_trace(plan: RunPlan, outdir: Path, log: Path) -> tuple[pd.DataFrame, d
     # the running means must be over steps 0..n: mean of the step numbers = n / 2
     if not np.allclose(rows["a_step_now"].to_numpy()[1:], n[1:] / 2, rtol=1e-9, atol=1e-6):
         raise EngineError("unexpected sampling of the per-step work integrals (fix ave/time)", log)
-    pp, pw = read_local_dump(outdir / CONTACTS_PP), read_local_dump(outdir / CONTACTS_PW)
+    # the contacts of each row; those of a last row off the grid come from their own files
+    pp, pw = (
+        {**read_local_dump(outdir / CONTACTS_LAST[name]), **read_local_dump(outdir / name)}
+        for name in (CONTACTS_PP, CONTACTS_PW)
+    )
     e_contact, overlap = np.zeros(len(rows)), np.zeros(len(rows))
     empty = np.zeros((0, 7))
     for k, step in enumerate(n.astype(int)):
