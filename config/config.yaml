@@ -73,12 +73,18 @@ verification:
   scene: config/scenes/single_drop.yaml
   restitution: [0.5, 0.7, 0.9]
   tolerance: 0.02                  # absolute, on the achieved coefficient
-  # Oblique impacts on the floor (studies/oblique.py), each angle with and without friction:
-  # the rebound tangential speed and spin against the rigid-body gross-sliding formulas,
-  # and the engines against the reference in partial slip.
+  # Oblique impacts (studies/oblique.py) on the floor and on a free identical sphere at rest,
+  # each angle with and without friction: the rebound tangential speed(s) and spin against
+  # the rigid-body gross-sliding formulas, and the engines against the reference in partial slip.
   oblique:
-    angles: [5, 20, 35, 50, 70, 80]   # degrees from the wall normal; gross sliding from 60.3 (e 0.9)
-    speed: 1.0                        # m/s, about the baseline's impact speeds (1.3 m/s at most)
+    angles: [5, 20, 35, 50, 70, 80]   # degrees from the contact normal; gross sliding from 60.3 (e 0.9)
+    targets: [wall, sphere]
+    speed: 1.0                        # m/s on the wall, about the baseline's impact speeds (1.3 m/s at most)
+    # Assumption: 0.1 m/s on the sphere. The line of centres turns by ~v_t t_c / 2r while the
+    # spheres slide past each other, tilting the normal impulse: at 1 m/s and 80 degrees the
+    # target's tangential speed is 1.6 % off the instantaneous-impact formula, at 0.1 m/s
+    # 0.03 % (the law's restitution does not depend on speed; measured 0.9000 head-on).
+    pair_speed: 0.1
     friction: 0.3                     # the baseline's steel-on-steel value
     # Assumption: e = 0.9, where the engines' friction impulse is mu times the normal one
     # (measured within 0.2 %); at 0.7 the unclipped law's attractive tail adds 4 % of spin

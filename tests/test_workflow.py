@@ -98,8 +98,11 @@ def test_dry_run_plans_every_case_of_the_default_config(tmp_path):
         assert {k[3] for k in paper if k[2] == engine} == {str(x) for x in cfg["seeds"]}, engine
     assert len({k[3] for k in paper if k[2] == "yade"}) >= 3
     assert {j["study"] for j in planned_jobs(out.stdout, "calibrate")} == set(table.studies)
-    # the single drops, and each oblique impact with and without friction (issue 12), on every engine
-    oblique = 2 * len(cfg["verification"]["oblique"]["angles"])
+    # the single drops, and each oblique impact on each target with and without friction
+    # (issue 12), on every engine
+    obl = cfg["verification"]["oblique"]
+    assert set(obl["targets"]) == {"wall", "sphere"}
+    oblique = 2 * len(obl["angles"]) * len(obl["targets"])
     assert len(planned_jobs(out.stdout, "run_verification")) == (
         len(cfg["verification"]["restitution"]) + oblique
     ) * len(cfg["engines"])

@@ -79,13 +79,15 @@ OVERRIDES = config.get("overrides") or {}
 REFERENCE = config["crosscheck"]["reference"]
 # Verification cases: e.g. `e0.7` is the single drop with restitution 0.7.
 VCASES = {f"e{e:g}": float(e) for e in VER.get("restitution", [])} if VER["enabled"] else {}
-# Oblique impacts (studies/oblique.py): e.g. `a70f0.3` at 70 degrees with mu 0.3, `a70f0`
-# the same impact without friction (its normal rebound).
+# Oblique impacts (studies/oblique.py): e.g. `a70f0.3` at 70 degrees with mu 0.3 on the wall,
+# `a70f0` the same impact without friction (its normal rebound); `s70f0.3` on a sphere.
 OBL = VER.get("oblique") if VER["enabled"] else None
 OCASES = {}
-for angle in (OBL or {}).get("angles", []):
-    impact = oblique.Impact(float(angle), float(OBL["friction"]), float(OBL["speed"]))
-    OCASES.update({impact.name: impact, impact.frictionless.name: impact.frictionless})
+for target in (OBL or {}).get("targets", []):
+    speed = float(OBL["pair_speed"] if target == "sphere" else OBL["speed"])
+    for angle in OBL["angles"]:
+        impact = oblique.Impact(float(angle), float(OBL["friction"]), speed, target)
+        OCASES.update({impact.name: impact, impact.frictionless.name: impact.frictionless})
 
 
 def oblique_overrides(vcase):
@@ -133,7 +135,7 @@ wildcard_constraints:
     engine="|".join(dict.fromkeys(ENGINES + ACC_ENGINES)),
     seed=r"\d+",
     case=r"[A-Za-z0-9_]+",
-    vcase=r"e[0-9.]+|a[0-9.]+f[0-9.]+",
+    vcase=r"e[0-9.]+|[as][0-9.]+f[0-9.]+",
 
 
 # Paths -----------------------------------------------------------------------------------

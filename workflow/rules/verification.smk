@@ -71,7 +71,7 @@ rule oblique_table:
     conda:
         "../envs/damper.yaml"
     params:
-        cases=lambda w: {name: [i.angle, i.friction, i.speed] for name, i in OCASES.items()},
+        cases=lambda w: {name: [i.angle, i.friction, i.speed, i.target] for name, i in OCASES.items()},
         engines=ENGINES,
         reference=REFERENCE,
         restitution=(OBL or {}).get("restitution"),

@@ -111,19 +111,28 @@ properties:
       oblique:
         type: object
         additionalProperties: false
-        description: oblique impacts on the floor of the verification scene (studies/oblique.py)
+        description: oblique impacts on the floor and on a sphere, in the verification scene's box (studies/oblique.py)
         properties:
           angles:
             type: array
             items: {type: number, minimum: 0, exclusiveMaximum: 90}
             minItems: 1
             uniqueItems: true
-          speed: {type: number, exclusiveMinimum: 0}
+          targets:
+            type: array
+            items: {enum: [wall, sphere]}
+            minItems: 1
+            uniqueItems: true
+            description: what the sphere hits, the floor or a free identical sphere at rest
+          speed: {type: number, exclusiveMinimum: 0, description: "impact speed on the wall, m/s"}
+          pair_speed: {type: number, exclusiveMinimum: 0, description: "impact speed on the sphere, m/s"}
           friction: {type: number, exclusiveMinimum: 0}
           restitution: {type: number, exclusiveMinimum: 0, maximum: 1}
           gross_tolerance: {type: number, exclusiveMinimum: 0}
           partial_tolerance: {type: number, exclusiveMinimum: 0}
-        required: [angles, speed, friction, restitution, gross_tolerance, partial_tolerance]
+        required: [angles, targets, speed, friction, restitution, gross_tolerance, partial_tolerance]
+        if: {properties: {targets: {contains: {const: sphere}}}}
+        then: {required: [pair_speed]}
     required: [enabled]
     if: {properties: {enabled: {const: true}}}
     then: {required: [enabled, scene, restitution, tolerance]}

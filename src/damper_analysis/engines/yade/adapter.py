@@ -354,6 +354,11 @@ def mappings(
             "partial slip against the reference, rebound tangential speed / spin: 5 degrees +9.0 % / +31 % "
             "(both small: 0.08 m/s, 8.5 rad/s), 20 degrees -0.1 % / +1.1 %, 35 degrees +0.6 % / -1.6 %, "
             "50 degrees -1.8 % / +3.0 %",
+            "measured_pair": "oblique impacts on a free identical sphere at 0.1 m/s, mu 0.3, e 0.9 (same table): "
+            "gross sliding (70, 80 degrees) within 0.19 % of the rigid-body formulas; partial slip against the "
+            "reference, striker tangential speed / target tangential speed / spin: 5 degrees -1.8 % / +52 % / "
+            "+41 % (all small: 0.4 mm/s, 0.56 rad/s), 20 degrees -0.1 % / +0.7 % / +2.6 %, 35 degrees "
+            "+0.4 % / -2.3 % / -1.7 %, 50 degrees -0.7 % / +3.0 % / +3.0 %",
         }
         out["tangential_damping"] = {
             "rule": "betas = sqrt(5/6) |beta(law_coefficient_for_restitution(e))|, the unclipped value LIGGGHTS and the "
