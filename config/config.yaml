@@ -82,8 +82,9 @@ verification:
     speed: 1.0                        # m/s on the wall, about the baseline's impact speeds (1.3 m/s at most)
     # Assumption: 0.1 m/s on the sphere. The line of centres turns by ~v_t t_c / 2r while the
     # spheres slide past each other, tilting the normal impulse: at 1 m/s and 80 degrees the
-    # target's tangential speed is 1.6 % off the instantaneous-impact formula, at 0.1 m/s
-    # 0.03 % (the law's restitution does not depend on speed; measured 0.9000 head-on).
+    # spin and the target's tangential speed are 1.0 % below the instantaneous-impact
+    # formulas, at 0.1 m/s within 0.03 % (the law's restitution does not depend on speed;
+    # measured 0.9000 head-on at 0.1 m/s).
     pair_speed: 0.1
     friction: 0.3                     # the baseline's steel-on-steel value
     # Assumption: e = 0.9, where the engines' friction impulse is mu times the normal one

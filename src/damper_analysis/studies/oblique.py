@@ -21,7 +21,7 @@ not see the tangential motion).
 Sphere on sphere (target "sphere"): the striker (v_n along the line of centres, v_t
 across it, no spin) hits an identical free sphere at rest. The same impulse theory for
 two spheres (Walton 1993, in Roco (ed.), Particulate Two-Phase Flow, ch. 25; Foerster,
-Louge, Chang & Allia 1994, Phys. Fluids 6, 1108-1115, eqs. 1-9) with the pair's reduced
+Louge, Chang & Allia 1994, Phys. Fluids 6, 1108-1115) with the pair's reduced
 mass m* = m/2 gives J_n = m/2 (1 + e) v_n. A tangential impulse J_t (opposing the slip)
 changes the slip velocity of the contact points, g_t = v1_t - v2_t - r (w1 + w2) (both
 spins about the same axis: the torque r x F_t is the same on both spheres), by
@@ -40,9 +40,11 @@ frictionless run as for the wall, and the tangential split from v1_t' + v2_t' = 
 v1_t'^2 + v2_t'^2 = 2 KE / m less the normal parts (v2_t' the smaller root: J_t / m is at
 most v_t / 7). The line of centres turns while the spheres slide past each other (by
 about v_t t_c / 2r over the contact time t_c), tilting the normal impulse into the
-tangential direction by that angle: a relative error of about the angle / mu on v2_t'
-(1.6 % at 80 degrees and 1 m/s, t_c ~ 43 us), so the pair impacts run at a lower speed
-(config verification.oblique.pair_speed; the angle scales as speed^(4/5)).
+tangential direction by that angle, a relative error of about the angle / mu on v2_t':
+at 80 degrees and 1 m/s (t_c ~ 43 us) the reference's spin and v2_t' read from the energies
+are 1.0 % below the formulas (v2_t' in the lab frame 1.6 %), at 0.1 m/s within 0.03 %. So
+the pair impacts run slower (config verification.oblique.pair_speed; the angle scales as
+speed^(4/5)).
 """
 
 from __future__ import annotations
