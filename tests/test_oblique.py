@@ -142,3 +142,19 @@ def test_partial_slip_pair_liggghts_agrees_with_the_reference():
     assert lig.tangential_speed == pytest.approx(ref.tangential_speed, rel=0.02)
     assert lig.target_tangential_speed == pytest.approx(ref.target_tangential_speed, rel=0.02)
     assert lig.spin == pytest.approx(ref.spin, rel=0.02)
+
+
+@pytest.mark.engine
+@pytest.mark.requires_engine("yade")
+def test_partial_slip_pair_yade_differs_as_its_mappings_state():
+    # YADE's incremental tangential spring against the history law, 35 degrees on a sphere:
+    # the differences its sidecar states (mappings.tangential_spring.measured_pair: target
+    # v_t' -2.3 %, spin -1.7 %, striker v_t' +0.4 %; deterministic runs). Asked within 0.3 %
+    # of the stated values, so a change of YADE's tangential law shows here and the
+    # statement is revised with it.
+    impact = Impact(35.0, MU, PAIR_SPEED, "sphere")
+    ref, yade = rebound("reference", impact), rebound("yade", impact)
+    assert ref.target_tangential_speed is not None and yade.target_tangential_speed is not None
+    assert yade.target_tangential_speed / ref.target_tangential_speed - 1 == pytest.approx(-0.023, abs=0.003)
+    assert yade.spin / ref.spin - 1 == pytest.approx(-0.017, abs=0.003)
+    assert yade.tangential_speed / ref.tangential_speed - 1 == pytest.approx(0.004, abs=0.003)
