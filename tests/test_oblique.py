@@ -133,7 +133,7 @@ def test_grazing_pair_impact_follows_the_gross_sliding_formulas(engine):
 @pytest.mark.engine
 @pytest.mark.requires_engine("liggghts")
 def test_partial_slip_pair_liggghts_agrees_with_the_reference():
-    # 35 degrees on a sphere: partial slip; measured equal to 1e-7 (the same history law),
+    # 35 degrees on a sphere: partial slip; measured equal to 1e-11 (the same history law),
     # asked 2 %. YADE: +0.4 % (striker v_t'), -2.3 % (target v_t'), -1.7 % (spin), measured
     # and stated in its sidecar mappings.tangential_spring.
     impact = Impact(35.0, MU, PAIR_SPEED, "sphere")
