@@ -1,4 +1,5 @@
-"""Oblique impact of a sphere on a wall: the cases, the rigid-body formulas, the rebound.
+"""Oblique impact of a sphere on a wall or on a free identical sphere: the cases, the
+rigid-body formulas, the rebound.
 
 A solid sphere (radius r, no spin) hits a held wall at speed v, at angle theta from the
 wall normal: v_n = v cos(theta) towards the wall, v_t = v sin(theta) along it. With
