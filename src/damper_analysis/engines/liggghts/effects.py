@@ -144,7 +144,8 @@ def max_overlap_doc(plan: RunPlan) -> str:
     per = plan.derived.contact_time / (every * plan.dt)
     return (
         f"largest overlap delta seen every {every} steps since the previous row ({per:.1f} samples per Hertz "
-        "contact), over the smallest particle radius (exact for one size, an upper bound otherwise)"
+        "contact), over the smallest particle radius (exact for one size, an upper bound otherwise); at a last "
+        "row off the row grid only that row's contacts"
     )
 
 

@@ -222,7 +222,7 @@ def build_trace(plan: RunPlan, outdir: Path, log: Path) -> tuple[pd.DataFrame, d
     if plan.options["max_overlap"]:
         # delta over the smallest radius: exact for one size, an upper bound otherwise
         # (min(r_i, r_j) >= the smallest); the row's own dump (exact pair radii) as well,
-        # and alone at the release, where no window ends
+        # and alone at the release and at a last row off the grid, where no window ends
         window = read_overlap_max(outdir / OVERLAP)
         r_min = float(pk.radius.min())
         table["max_overlap_ratio"] = np.maximum(overlap, [window.get(int(step), 0.0) / r_min for step in n])
