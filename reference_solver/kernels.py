@@ -127,7 +127,9 @@ _WALL_NORMALS = np.array(
 
 class Bodies(NamedTuple):
     """The spheres: state (n, 3) and constants (n,).  ``amat = (1-nu^2)/E`` and
-    ``bmat = 2(2-nu)(1+nu)/E`` are the per-body parts of Yeff and Geff."""
+    ``bmat = 2(2-nu)(1+nu)/E`` are the per-body parts of Yeff and Geff (the pairs' are
+    combined in ``Neighbours.const`` at each list build); ``yeff_wall``, ``geff_wall``
+    are the sphere's Yeff and Geff against the walls, set once by the driver."""
 
     pos: np.ndarray
     vel: np.ndarray
@@ -140,6 +142,8 @@ class Bodies(NamedTuple):
     radius: np.ndarray
     amat: np.ndarray
     bmat: np.ndarray
+    yeff_wall: np.ndarray
+    geff_wall: np.ndarray
 
 
 class Params(NamedTuple):
@@ -456,6 +460,30 @@ def make_stepper(
             rt = rolling_cdt(w_roll[0], w_roll[1], w_roll[2], en[0], en[1], en[2], mur, fn_el, roll_arm)
         return fn_el, fn_damp, e_el, shear, fs, fd, slip, stored, rt
 
+    # (a plain call for numba, inlined by LLVM: scalars and 3-tuples in and out, so no
+    # reference counting; inlined into the threaded loops at numba's level instead, it
+    # trips the parfors array analysis on the unpacked tuples)
+    @kernel
+    def contact_load(en, fn, fs, fd, rt, cri, crj):
+        """Force on i and torques on i and j of one contact from its parts: the normal force
+        fn along en, the tangential force Ft = fs + fd at the contact point, the rolling
+        torque rt on i.  Ft acts at -cri en from i's centre and -Ft at +crj en from j's:
+        torque on i (-cri en) x Ft, on j (crj en) x (-Ft)  (tangential_model_history.h);
+        rolling: +rt on i, -rt on j (rolling_model_cdt.h).  Force on j: -F."""
+        f = (fn * en[0], fn * en[1], fn * en[2])
+        ti = ZERO3
+        tj = ZERO3
+        if FRICTION:
+            ft = axpy(1.0, fs, fd)
+            f = axpy(1.0, f, ft)
+            c = cross(en, ft)
+            ti = (-cri * c[0], -cri * c[1], -cri * c[2])
+            tj = (-crj * c[0], -crj * c[1], -crj * c[2])
+        if ROLLING:
+            ti = axpy(1.0, ti, rt)
+            tj = sub(tj, rt)
+        return f, ti, tj
+
     # ------------------------------------------------------------- particle-particle
     # (the per-contact functions take and return scalars and 3-tuples only: an inlined
     # function with array arguments and branches keeps numba's reference counting of
@@ -483,31 +511,18 @@ def make_stepper(
             shear, dt_shear,
         )  # fmt: skip
         fn = fn_el + fn_damp
-        f = (fn * en[0], fn * en[1], fn * en[2])
-        ti = ZERO3
-        tj = ZERO3
-        if FRICTION:
-            ft = axpy(1.0, fs, fd)
-            f = axpy(1.0, f, ft)
-            # torque on i: (-cri en) x Ft, on j: (crj en) x (-Ft)   (tangential_model_history.h)
-            c = cross(en, ft)
-            ti = (-cri * c[0], -cri * c[1], -cri * c[2])
-            tj = (-crj * c[0], -crj * c[1], -crj * c[2])
-        if ROLLING:
-            ti = axpy(1.0, ti, rt)
-            tj = sub(tj, rt)
+        f, ti, tj = contact_load(en, fn, fs, fd, rt, cri, crj)
         ov = delta / min(ri, rj)
         return f, ti, tj, en, fn_damp, cri, crj, fd, fs, rt, shear, e_el, slip, stored, abs(fn), ov
 
     # ------------------------------------------------------------- particle-wall
     @inlined_kernel
-    def wall_contact(en, dist, ri, mi, ai, bi, vr, wi, shear, prm, dt_shear):
+    def wall_contact(en, dist, ri, mi, yeff, geff, vr, wi, shear, prm, dt_shear):
         """Sphere i on a plane with unit normal en (into the box) at distance dist < r_i,
         vr = v_i - v_wall.  As fix wall/gran: reff = r_i, meff = m_i, the wall's own E, nu.
         Returns the force and torque on i (the box gets the reaction -F, its x part) and
         the parts the record keeps."""
         delta = ri - dist
-        yeff, geff = effective_moduli(ai, prm.a_wall, bi, prm.b_wall)
         cr = ri - 0.5 * delta  # LIGGGHTS' lever arm for walls too (surface_model_default.h)
         w_arm = ZERO3
         w_roll = ZERO3
@@ -521,15 +536,7 @@ def make_stepper(
             shear, dt_shear,
         )  # fmt: skip
         fn = fn_el + fn_damp
-        f = (fn * en[0], fn * en[1], fn * en[2])
-        t = ZERO3
-        if FRICTION:
-            ft = axpy(1.0, fs, fd)
-            f = axpy(1.0, f, ft)
-            c = cross(en, ft)
-            t = (-cr * c[0], -cr * c[1], -cr * c[2])
-        if ROLLING:
-            t = axpy(1.0, t, rt)
+        f, t, _ = contact_load(en, fn, fs, fd, rt, cr, 0.0)  # the wall's torque is not needed
         return f, t, fn_damp, cr, fd, fs, rt, shear, e_el, slip, stored, abs(fn), delta / ri
 
     @inlined_kernel
@@ -689,8 +696,8 @@ def make_stepper(
         omega = bodies.omega
         radius = bodies.radius
         mass = bodies.mass
-        amat = bodies.amat
-        bmat = bodies.bmat  # (the pairs' moduli are in nb.const; these serve the walls)
+        yeff_wall = bodies.yeff_wall
+        geff_wall = bodies.geff_wall
         pi = nb.pi
         pj = nb.pj
         active = nb.active
@@ -701,6 +708,15 @@ def make_stepper(
         # ---- sphere-sphere: each pair into its own record
         for b in prange(nblk):
             lo, hi = block(b, npair, nblk)
+            # the block's sums in locals, stored once at the end of the block: the same
+            # additions in the same order as into blk (the same bits), and no thread writes
+            # into the cache line of a neighbouring block's row for every contact (false sharing)
+            e_sum = 0.0
+            nc = 0.0
+            slip_sum = 0.0
+            stored_sum = 0.0
+            max_ov = 0.0
+            max_fn = 0.0
             for k in range(lo, hi):
                 i = pi[k]
                 j = pj[k]
@@ -735,14 +751,20 @@ def make_stepper(
                     rec[k, R_CRJ] = crj
                     put(rec, k, R_FD, fd)
                     put(rec, k, R_FS, fs)
-                    blk[b, K_SLIP_PP] += slip
-                    blk[b, K_ET_PP] += stored
+                    slip_sum += slip
+                    stored_sum += stored
                 if ROLLING:
                     put(rec, k, R_RT, rt)
-                blk[b, K_EN] += e_el
-                blk[b, K_NC_PP] += 1.0
-                blk[b, K_MAXOV] = max(blk[b, K_MAXOV], ov)
-                blk[b, K_MAXFN] = max(blk[b, K_MAXFN], fn)
+                e_sum += e_el
+                nc += 1.0
+                max_ov = max(max_ov, ov)
+                max_fn = max(max_fn, fn)
+            blk[b, K_EN] = e_sum
+            blk[b, K_NC_PP] = nc
+            blk[b, K_SLIP_PP] = slip_sum
+            blk[b, K_ET_PP] = stored_sum
+            blk[b, K_MAXOV] = max_ov
+            blk[b, K_MAXFN] = max_fn
         # ---- per sphere: gather its pairs, its walls, gravity; kick
         X = box[B_X]
         vh = box[B_VH]
@@ -759,6 +781,21 @@ def make_stepper(
         torque = bodies.torque
         for b in prange(nblk):
             lo, hi = block(b, n, nblk)
+            # the block's sums in locals, as in the pair pass (the same bits as into blk)
+            e_sum = blk[b, K_EN]
+            max_ov = blk[b, K_MAXOV]
+            max_fn = blk[b, K_MAXFN]
+            nc = 0.0
+            react = 0.0
+            slip_pw = 0.0
+            stored_pw = 0.0
+            gx_nd = 0.0
+            gx_td = 0.0
+            gx_ts = 0.0
+            p_nd_sum = 0.0
+            p_td_sum = 0.0
+            p_ts_sum = 0.0
+            p_roll_sum = 0.0
             for i in range(lo, hi):
                 f = ZERO3
                 if GRAVITY:
@@ -803,13 +840,13 @@ def make_stepper(
                         s_old = (wshear[i, w, 0], wshear[i, w, 1], wshear[i, w, 2])
                     vr = (vel[i, 0] - vh, vel[i, 1], vel[i, 2])
                     (fw, tw, fnd, cr, fd, fs, rt, s_new, e_el, slip, stored, fn, ov) = wall_contact(
-                        en, dist, ri, mass[i], amat[i], bmat[i], vr, row(omega, i), s_old, prm, dt_shear
+                        en, dist, ri, mass[i], yeff_wall[i], geff_wall[i], vr, row(omega, i), s_old, prm, dt_shear
                     )
                     f = axpy(1.0, f, fw)
                     t = axpy(1.0, t, tw)
                     q = i * 6 + w  # the record row of (i, w)
                     wrec[q, R_FND] = fnd
-                    blk[b, K_GX_ND] += fnd * en[0]
+                    gx_nd += fnd * en[0]
                     if FRICTION:
                         wshear[i, w, 0] = s_new[0]
                         wshear[i, w, 1] = s_new[1]
@@ -817,17 +854,17 @@ def make_stepper(
                         wrec[q, R_CRI] = cr
                         put(wrec, q, R_FD, fd)
                         put(wrec, q, R_FS, fs)
-                        blk[b, K_GX_TD] += fd[0]
-                        blk[b, K_GX_TS] += fs[0]
-                        blk[b, K_SLIP_PW] += slip
-                        blk[b, K_ET_PW] += stored
+                        gx_td += fd[0]
+                        gx_ts += fs[0]
+                        slip_pw += slip
+                        stored_pw += stored
                     if ROLLING:
                         put(wrec, q, R_RT, rt)
-                    blk[b, K_EN] += e_el
-                    blk[b, K_NC_PW] += 1.0
-                    blk[b, K_REACT] -= fw[0]  # the wall pushes the box back (x: the only free direction)
-                    blk[b, K_MAXOV] = max(blk[b, K_MAXOV], ov)
-                    blk[b, K_MAXFN] = max(blk[b, K_MAXFN], fn)
+                    e_sum += e_el
+                    nc += 1.0
+                    react -= fw[0]  # the wall pushes the box back (x: the only free direction)
+                    max_ov = max(max_ov, ov)
+                    max_fn = max(max_fn, fn)
                 put(force, i, 0, f)
                 put(torque, i, 0, t)
                 if dth != 0.0:
@@ -846,12 +883,26 @@ def make_stepper(
                             en, wrec[q, R_FND], wrec[q, R_CRI], 0.0, row(wrec, q, R_FD), row(wrec, q, R_FS),
                             row(wrec, q, R_RT), row(vel, i), row(omega, i), ZERO3,
                         )  # fmt: skip
-                        blk[b, K_POW + C_NDAMP_PW] += p_nd
+                        p_nd_sum += p_nd
                         if FRICTION:
-                            blk[b, K_POW + C_TDAMP_PW] += p_td
-                            blk[b, K_POW + C_TSPR_PW] += p_ts
+                            p_td_sum += p_td
+                            p_ts_sum += p_ts
                         if ROLLING:
-                            blk[b, K_POW + C_ROLL_PW] += p_roll
+                            p_roll_sum += p_roll
+            blk[b, K_EN] = e_sum
+            blk[b, K_MAXOV] = max_ov
+            blk[b, K_MAXFN] = max_fn
+            blk[b, K_NC_PW] = nc
+            blk[b, K_REACT] = react
+            blk[b, K_SLIP_PW] = slip_pw
+            blk[b, K_ET_PW] = stored_pw
+            blk[b, K_GX_ND] = gx_nd
+            blk[b, K_GX_TD] = gx_td
+            blk[b, K_GX_TS] = gx_ts
+            blk[b, K_POW + C_NDAMP_PW] = p_nd_sum
+            blk[b, K_POW + C_TDAMP_PW] = p_td_sum
+            blk[b, K_POW + C_TSPR_PW] = p_ts_sum
+            blk[b, K_POW + C_ROLL_PW] = p_roll_sum
         # ---- the block sums, in block order
         e = 0.0
         et_pp = 0.0

@@ -18,32 +18,39 @@ from .problem import Problem
 STEEL = dict(youngs=2.04e11, poisson=0.23, density=7800.0)
 
 
-def lattice_positions(n, radius, box_size, gap=None, seed=0, x_center=0.0):
-    """n sphere centres on a simple cubic lattice filling the box from the floor up,
-    jittered by up to gap/4 (reproducible with ``seed``), no overlaps."""
-    Lx, Ly, _ = box_size
+def lattice_positions(n, radius, box_size, gap=None, seed=0, x_center=0.0, stacking="cubic"):
+    """n sphere centres on a lattice filling the box from the floor up, jittered by up to
+    gap/4 (reproducible with ``seed``), no overlaps.
+
+    ``stacking="cubic"``: simple cubic, pitch d + gap (a loose start).  ``"fcc"``: square
+    layers of pitch d + gap, each shifted by half a pitch in x and y so that a sphere sits
+    in the hollow of the four below, layer spacing sqrt(d^2 - pitch^2/2) + 2 gap (face-centred
+    cubic for gap -> 0): with a small gap it settles at once into a close-packed bed with
+    four contacts a sphere below it and four above.
+    """
+    if stacking not in ("cubic", "fcc"):
+        raise ValueError(f"stacking={stacking!r}: must be 'cubic' or 'fcc'")
+    Lx, Ly, Lz = box_size
     d = 2.0 * radius
     gap = 0.1 * d if gap is None else gap
     step = d + gap
-    nx, ny, nz = (int((L - gap) // step) for L in box_size)
+    fcc = stacking == "fcc"
+    dz = math.sqrt(d * d - 0.5 * step * step) + 2.0 * gap if fcc else step  # 2 gap: room for the jitter
+    shift = 0.5 * step if fcc else 0.0  # of the odd layers, in x and y
+    nx, ny = (int((L - gap - shift) // step) for L in (Lx, Ly))  # every layer the same count
+    nz = int((Lz - gap - d) // dz) + 1
     if nx * ny * nz < n:
         raise ValueError(f"n={n}: only {nx * ny * nz} spheres of d={d} fit the lattice in box {box_size}")
+    x0 = x_center - Lx / 2 + gap + radius + 0.5 * (Lx - 2 * gap - shift - (nx * step - gap))
+    y0 = -Ly / 2 + gap + radius + 0.5 * (Ly - 2 * gap - shift - (ny * step - gap))
     rng = np.random.default_rng(seed)
     pts = []
     for k in range(nz):
+        o = shift * (k % 2)
         for j in range(ny):
             for i in range(nx):
-                pts.append(
-                    (
-                        x_center - Lx / 2 + gap + radius + i * step,
-                        -Ly / 2 + gap + radius + j * step,
-                        gap + radius + k * step,
-                    )
-                )
+                pts.append((x0 + o + i * step, y0 + o + j * step, gap + radius + k * dz))
     pos = np.array(pts[:n], dtype=float)
-    # centre each layer's footprint in x and y so the packing is not lopsided
-    pos[:, 0] += 0.5 * (Lx - 2 * gap - (nx * step - gap))
-    pos[:, 1] += 0.5 * (Ly - 2 * gap - (ny * step - gap))
     pos += rng.uniform(-gap / 4, gap / 4, size=pos.shape)
     return pos
 
@@ -64,21 +71,22 @@ def baseline_free_decay(
     frequency=10.0,
     seed=0,
     lattice_gap=None,
+    stacking="cubic",
     **overrides,
 ) -> Problem:
     """The project's free-decay baseline with n steel 4 mm spheres (see module docstring).
 
     ``damper`` is C in N s/m (assumed 0.5: rail friction stand-in, box damping ratio
     C / (2 sqrt(k M)) = 0.04 for 70 spheres); None switches the damper off.
-    The spheres start at rest on a jittered cubic lattice with gaps ``lattice_gap``
-    (default 0.1 d) and fall onto the floor during ``settle_time``.
+    The spheres start at rest on a jittered lattice (``stacking``, see lattice_positions)
+    with gaps ``lattice_gap`` (default 0.1 d) and fall onto the floor during ``settle_time``.
     """
     r = 2e-3
     scale = (n / 70.0) ** (1.0 / 3.0)
     box = (0.04 * scale, 0.02 * scale, 0.02 * scale)
     M = 0.1 * n / 70.0
     k = M * (2 * math.pi * frequency) ** 2
-    pos = lattice_positions(n, r, box, gap=lattice_gap, seed=seed, x_center=x0)
+    pos = lattice_positions(n, r, box, gap=lattice_gap, seed=seed, x_center=x0, stacking=stacking)
     kw = dict(
         radius=np.full(n, r),
         density=np.full(n, STEEL["density"]),

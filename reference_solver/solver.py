@@ -74,6 +74,7 @@ def simulate(p: Problem, progress=None) -> Result:
     amat = (1.0 - p.poisson**2) / p.youngs
     bmat = 2.0 * (2.0 - p.poisson) * (1.0 + p.poisson) / p.youngs
 
+    from .contact import effective_moduli
     from .restitution import beta_from_coefficient
 
     r_max = float(np.max(radius))
@@ -99,7 +100,10 @@ def simulate(p: Problem, progress=None) -> Result:
         omega_h=2.0 * math.pi * (p.harmonic_frequency or 0.0),
         skin=skin,
     )
-    bodies = K.Bodies(pos, vel, omega, force, torque, mass, inv_mass, inv_inertia, radius, amat, bmat)
+    yeff_wall, geff_wall = effective_moduli(amat, prm.a_wall, bmat, prm.b_wall)  # (n,) each
+    bodies = K.Bodies(
+        pos, vel, omega, force, torque, mass, inv_mass, inv_inertia, radius, amat, bmat, yeff_wall, geff_wall
+    )
 
     friction = flags["friction"]
     maxc = _max_contacts_per_row(radius)

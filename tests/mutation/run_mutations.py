@@ -83,9 +83,9 @@ MUTATIONS = [
         "reference: particle-wall contact stiffness doubled (2 Y* in the wall's Hertz law)",
         [
             (
-                "reference_solver/kernels.py",
-                "yeff, geff = effective_moduli(ai, prm.a_wall, bi, prm.b_wall)",
-                "yeff, geff = effective_moduli(0.5 * ai, 0.5 * prm.a_wall, bi, prm.b_wall)",
+                "reference_solver/solver.py",
+                "yeff_wall, geff_wall = effective_moduli(amat, prm.a_wall, bmat, prm.b_wall)",
+                "yeff_wall, geff_wall = effective_moduli(0.5 * amat, 0.5 * prm.a_wall, bmat, prm.b_wall)",
             )
         ],
         REFERENCE,
@@ -96,7 +96,7 @@ MUTATIONS = [
         [
             (
                 "reference_solver/kernels.py",
-                "                        blk[b, K_SLIP_PW] += slip\n",
+                "                        slip_pw += slip\n",
                 "                        pass  # mutation\n",
             )
         ],
