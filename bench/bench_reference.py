@@ -5,10 +5,14 @@ Steel 4 mm spheres (45Mn2), box scaled with n^(1/3) so the fill fraction stays a
 (40 x 20 x 20 mm for 70), M = 0.1 kg x n/70, f = 10 Hz, X0 = 5 mm, e = 0.5, mu = 0.3,
 gravity, C = 0.5 N s/m x n/70, dt = 2e-7 s: see reference_solver.scenes.baseline_free_decay.
 
-For each size: one untimed settling run (a cubic lattice with 1 um gaps drops onto the
-floor and compresses under gravity, so that the timed steps see the resting contacts of a
-dense bed), then, from the settled bed, --steps x max(1, 7000/n) timed steps on each of
---threads.
+For each size: one untimed settling run, then, from the settled bed, --steps x
+max(1, 7000/n) timed steps on each of --threads.  The bed: square layers with 1 um gaps,
+each shifted by half a pitch so that a sphere sits in the hollow of the four below
+(lattice_positions(stacking="fcc")), settled for --settle s under gravity: a dense bed
+with about 2.5 open contacts per sphere (a coordination of about 5, as a random close
+packing's 5-6; 7,000 spheres: 2.46 after 0.003 s, 2.64 after 0.01 s), five pairs per
+sphere in the Verlet list.  (A simple cubic lattice settles into standing columns, one
+contact per sphere: not the scene the goal names.)
 Prints one table: microseconds per step and per particle-step (CPU time of the one-thread
 run; elapsed time per thread count, which grows on a busy machine), open contacts per
 particle, the process peak RSS; then the goals: us per particle-step at 7,000 (<= 0.06),
@@ -40,9 +44,17 @@ GOAL_EXPONENT = 1.05
 
 
 def settled_bed(n: int, settle: float, dt: float) -> dict:
-    """Positions, velocities and spins after `settle` s of settling (one step after release)."""
+    """Positions, velocities and spins of the dense bed after `settle` s of settling (one
+    step after release); see the module docstring."""
     p = baseline_free_decay(
-        n, dt=dt, settle_time=settle, duration=dt, output_interval=dt, lattice_gap=1e-6, record_particles=True
+        n,
+        dt=dt,
+        settle_time=settle,
+        duration=dt,
+        output_interval=dt,
+        lattice_gap=1e-6,
+        stacking="fcc",
+        record_particles=True,
     )
     r = simulate(p)
     return {k: r.particles[k][-1] for k in ("pos", "vel", "omega")}
@@ -121,6 +133,7 @@ def main(argv=None):
         lo, hi = rows[0], rows[-1]
         k = math.log(hi["us_step"] / lo["us_step"]) / math.log(hi["n"] / lo["n"])
         print(f"goal: cost exponent from {lo['n']} to {hi['n']} spheres: {k:.3f} (goal <= {GOAL_EXPONENT})")
+    print(f"load average {os.getloadavg()[0]:.2f} at the end", flush=True)
     return rows
 
 
