@@ -37,12 +37,17 @@ def test_compute_time_is_proportional_to_the_steps():
 
 
 def test_cost_per_step_matches_the_benches_it_comes_from():
-    # bench/bench_engines.py at 70 spheres; bench/bench_mpi.py at 20,000 spheres on 1 rank.
-    # The model is a line rounded up from them: within 35 % at 70 spheres (YADE's bench
-    # spread is 32-48 us), within 1 % at the LIGGGHTS points it was drawn through.
+    # bench/bench_engines.py at 70 spheres; bench/bench_mpi.py at 20,000 spheres on 1 rank;
+    # bench/bench_reference.py on its dense bed (CPU time, 2026-12-19): the reference 15.8
+    # us/step at 70 spheres, 0.30-0.32 us per particle-step at 7,000 on a machine at load
+    # 6-9 and 0.62 at load 8 with the caches shared.  The model is a line rounded up from
+    # them: within 35 % at 70 spheres (YADE's bench spread is 32-48 us), within 1 % at the
+    # LIGGGHTS points it was drawn through; the reference's at most 2.1 x its dense-bed
+    # cost at 70 and between its quiet and loaded costs at 7,000.
     assert r.step_us("liggghts", 70) == pytest.approx(12.8, rel=0.05)
     assert r.step_us("liggghts", 20_000) == pytest.approx(1460, rel=0.01)
-    assert 15.6 <= r.step_us("reference", 70) <= 15.6 * 2.1
+    assert 15.8 <= r.step_us("reference", 70) <= 15.8 * 2.1
+    assert 0.32 * 7000 <= r.step_us("reference", 7000) <= 0.62 * 7000
     assert 32 <= r.step_us("yade", 70) <= 48
 
 
@@ -65,12 +70,13 @@ def test_runtime_of_a_long_run_by_hand():
     # so (0.15 + 20) s / 2.9954e-7 s = 6.727e7 steps. By hand from the cost lines:
     # YADE 7 + 0.50 x 70 = 42 us/step: (30 + 20 + 2825 s) x 3 / 60 = 143.8 -> 144 min;
     # LIGGGHTS on 2 ranks (8 + 0.073 x 70) / (0.75 x 2) + 20 = 28.7 us/step -> 99.2 -> 100 min;
-    # a calibration of 16 reference runs, 10 + 0.30 x 70 = 31 us/step: 1671.3 -> 1672 min.
+    # a calibration of 16 reference runs, 2 + 0.33 x 70 = 25.1 us/step:
+    # (30 + 30 + 16 x 1688.5 s) x 3 / 60 = 1353.8 -> 1354 min.
     s = scene(numerics__duration=20.0)
     assert r.run_steps(s) == pytest.approx(20.15 / 2.9954e-7, rel=1e-4)
     assert r.run_minutes(s, "yade") == 144
     assert r.run_minutes(s, "liggghts", ranks=2) == 100
-    assert r.run_minutes(s, "reference", runs=16) == 1672
+    assert r.run_minutes(s, "reference", runs=16) == 1354
     # memory, with 20 s / 1 ms + 2 = 20,002 trace rows of 2 kB: YADE (700 + 16 kB x 70
     # + 39.1) x 1.5 = 1110.3 -> 1111 MB; LIGGGHTS on 2 ranks (500 + 2 kB x 70 + 39.1 + 40)
     # x 1.5 = 868.8 -> 869 MB

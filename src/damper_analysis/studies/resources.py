@@ -10,8 +10,12 @@ multiplied by a safety factor, never below a floor, and doubled on every retry (
 
 Where the numbers come from (this 2-core machine; README "Measured here"):
 - cost per step, on a quiet machine: bench/bench_engines.py (baseline, 70 steel 4 mm
-  spheres): LIGGGHTS 12.8, reference 15.6, YADE -j1 32-48 us/step; bench/bench_reference.py:
-  the reference 0.30 us per particle-step at 70 and 700 spheres, 0.43 at 7,000;
+  spheres): LIGGGHTS 12.8, YADE -j1 32-48 us/step, the reference 5.3 (issue 13);
+  bench/bench_reference.py on a dense settled bed (2.5 contacts a sphere; 2026-12-19,
+  CPU time, load 6-9): the reference 15.8 us/step at 70 spheres, 0.28 us per
+  particle-step at 700, 0.30-0.32 at 7,000 (0.62 at load 8, where the other jobs share the
+  caches); the reference's line is drawn above the dense bed's 7,000-sphere cost, so it
+  covers the 70-sphere beds too;
   bench/bench_mpi.py: LIGGGHTS on a 20,000-sphere long box 1,460 us/step on 1 rank, 980 on
   2 (speed-up 1.5 = 0.75 x ranks). LIGGGHTS' line is the one through its two measured
   points (70 and 20,000 spheres); the reference's and YADE's are rounded up from theirs.
@@ -54,7 +58,7 @@ class EngineCost:
 
 COSTS = {
     # start-up: numba's compile when its cache is cold (~20 s); LIGGGHTS and YADE start in a few s
-    "reference": EngineCost(fixed_us=10.0, particle_us=0.30, startup_s=30.0, base_mb=450.0, particle_kb=2.0),
+    "reference": EngineCost(fixed_us=2.0, particle_us=0.33, startup_s=30.0, base_mb=450.0, particle_kb=2.0),
     "liggghts": EngineCost(
         fixed_us=8.0, particle_us=0.073, startup_s=20.0, base_mb=500.0, particle_kb=2.0, rank_mb=40.0
     ),
