@@ -101,7 +101,11 @@ verification:
 # What accuracy costs in time (target `accuracy`, issue 6): the baseline scene over time
 # steps and contact softening, on every engine, repeated over seeds (the noise floor).
 accuracy:
-  enabled: true
+  # Not part of `rule all` (issue 13): the study characterises the method (error against CPU
+  # time per setting), not the damper, and its stiff-contact YADE runs were 2/3 of the
+  # default run's CPU. Its own target: `snakemake --profile profiles/default accuracy`;
+  # its measured tables are in docs/results/accuracy/. `enabled: true` puts it back in `all`.
+  enabled: false
   study: config/studies/accuracy.yaml
   converged: timestep/f010    # the finest setting: every error is measured against it
   paper_case: timestep/paper_dt

@@ -77,11 +77,15 @@ def test_dry_run_plans_every_case_of_the_default_config(tmp_path):
     planned = {(j["study"], j["case"], j["engine"], j["seed"]) for j in planned_jobs(out.stdout, "run_case")}
     paper = {k for k in planned if k[0] in table.studies}
     assert paper == expected
-    # The accuracy study (rule all includes it): every setting x engine x seed.
+    # The accuracy study is its own target, not part of rule all (issue 13: it was 2/3 of
+    # the default run's CPU); the target plans every setting x engine x seed.
     acc = cfg["accuracy"]
+    assert acc["enabled"] is False and planned == paper
+    acc_out = snakemake(tmp_path, "-n", "accuracy", configfile=REPO / "config" / "config.yaml")
+    assert acc_out.returncode == 0, acc_out.stderr[-3000:]
     acc_table = study_table(REPO / acc["study"])
     acc_seeds = {e: acc["seeds"][: (acc.get("engine_seeds") or {}).get(e, len(acc["seeds"]))] for e in acc["engines"]}
-    assert planned - paper == {
+    assert {(j["study"], j["case"], j["engine"], j["seed"]) for j in planned_jobs(acc_out.stdout, "run_case")} == {
         (s, c, e, str(seed))
         for s, st in acc_table.studies.items()
         for c in st.cases
