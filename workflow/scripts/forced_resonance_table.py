@@ -3,21 +3,19 @@ the drive and the steady amplitude and phase), results/summary/forced_resonance.
 mean and spread per frequency, fill and engine) and results/summary/forced_amplitude_reduction.csv
 (the resonant peaks with and without the fill and the fill's reduction of it)."""
 
-import pandas as pd
-
-from damper_analysis.results.metrics import read_metrics
-from damper_analysis.studies.forced import amplitude_reduction_table, load_study, resonance_row, resonance_summary
+from damper_analysis.studies.forced import (
+    amplitude_reduction_table,
+    load_study,
+    resonance_row,
+    resonance_summary,
+    runs_table,
+)
 from damper_analysis.studies.job import logged
 
 sm = snakemake
 with logged(sm):
     study = load_study(sm.input.study)
-    # input.metrics[k] is the metrics file of params.runs[k]
-    rows = [
-        resonance_row(study, case, engine, int(seed), read_metrics(path.rsplit("/", 1)[0]))
-        for path, (case, engine, seed) in zip(sm.input.metrics, sm.params.runs)
-    ]
-    runs = pd.DataFrame(rows)
+    runs = runs_table(study, resonance_row, sm.input.metrics, sm.params.runs)
     runs.to_csv(sm.output.runs, index=False)
     table = resonance_summary(runs)
     table.to_csv(sm.output.summary, index=False)

@@ -26,6 +26,7 @@ the two).
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -37,6 +38,7 @@ from damper_analysis.model.derived import natural_frequency, steady_amplitude, s
 from damper_analysis.model.scene import Scene, required
 from damper_analysis.model.yamlio import load_mapping
 from damper_analysis.results.forced import amplitude_reduction
+from damper_analysis.results.metrics import read_metrics
 from damper_analysis.studies.tables import SEED_KEY, case_scene, compose, value_label
 
 ENGINES = ("reference", "liggghts", "yade")
@@ -363,6 +365,18 @@ def run_row(study: ForcedStudy, case: str, engine: str, seed: int, metrics: dict
         "fit_residual": forced.get("fit_residual", math.nan),
         "cycles": forced.get("cycles", 0),
     }
+
+
+def runs_table(study: ForcedStudy, row: Callable[..., dict], metrics: list[str], runs: list) -> pd.DataFrame:
+    """One row per run, `row(study, case, engine, seed, metrics)` (`run_row` or
+    `resonance_row`) of each run's metrics file: metrics[k] is the file of runs[k] =
+    (case, engine, seed)."""
+    return pd.DataFrame(
+        [
+            row(study, case, engine, int(seed), read_metrics(Path(path).parent))
+            for path, (case, engine, seed) in zip(metrics, runs, strict=True)
+        ]
+    )
 
 
 def summary(runs: pd.DataFrame) -> pd.DataFrame:
