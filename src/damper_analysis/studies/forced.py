@@ -28,7 +28,9 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from functools import cached_property
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pandas as pd
@@ -140,25 +142,24 @@ class ForcedStudy:
         layers = [self.overrides, res.overrides, drive]
         if not c.fill:
             # the one floating sphere at the box's centre at the release
-            lz = self._box_height(name)
+            lz = float(self._box_scene.container.inner_size[2])
             layers += [res.empty, {"particles.positions": [[start[0], 0.0, lz / 2]]}]
         return compose(*layers, {SEED_KEY: int(seed)})
 
+    @cached_property
     def _box_scene(self) -> Scene:
         """The resonance sweep's box with its fill (study and sweep overrides), driven at the
-        first frequency: what its box's M, k, C and height are read from."""
+        first frequency: what its box's M, k, C and height are read from (loaded once: every
+        resonance scene, row and table reads it)."""
         res = required(self.resonance, "resonance")
         first = next(iter(res.cases.values())).frequency
         drive = {"container.excitation.amplitude": res.force, "container.excitation.frequency": first}
         return case_scene(self.base, compose(self.overrides, res.overrides, drive))
 
-    def _box_height(self, name: str) -> float:
-        return float(self._box_scene().container.inner_size[2])
-
     def steady_start(self, name: str) -> tuple[float, float]:
         """(X(0), V(0)) of the empty box's steady orbit at the case's frequency."""
         res, c = required(self.resonance, "resonance"), self.resonance_cases[name]
-        box = self._box_scene().container
+        box = self._box_scene.container
         k, m = required(box.stiffness, "resonance.overrides container.stiffness"), required(box.mass, "container.mass")
         damper = box.damper or 0.0
         w = 2 * math.pi * c.frequency
@@ -211,13 +212,13 @@ class ForcedStudy:
     def natural_frequencies(self) -> dict[str, float]:
         """Hz: of the box alone, sqrt(k / M) / (2 pi), and with its fill moving rigidly with it,
         sqrt(k / (M + m_fill)) / (2 pi) (the resonance sweep's box; see the module docstring)."""
-        sc = self._box_scene()
+        sc = self._box_scene
         k, m = required(sc.container.stiffness, "container.stiffness"), required(sc.container.mass, "container.mass")
         return {"box": natural_frequency(k, m), "with_fill": natural_frequency(k, m + sc.particles.total_mass)}
 
     def resonance_box(self) -> dict[str, float]:
         """The swept box: mass M (kg), stiffness k (N/m), damper C (N s/m; 0 when off), F0 (N)."""
-        c = self._box_scene().container
+        c = self._box_scene.container
         return {
             "mass": required(c.mass, "container.mass"),
             "stiffness": required(c.stiffness, "container.stiffness"),
@@ -379,14 +380,21 @@ def runs_table(study: ForcedStudy, row: Callable[..., dict], metrics: list[str],
     )
 
 
+def _seed_stats(runs: pd.DataFrame, keys: list[str], metrics: list[str]) -> tuple[Any, pd.DataFrame]:
+    """(the runs grouped by `keys`, one row per group: `seeds` and each metric's seed mean
+    `<m>_mean` and standard deviation `<m>_std`, 0 for a single seed)."""
+    grouped = runs.groupby(keys, sort=False)
+    out = grouped.size().rename("seeds").reset_index()
+    for m in metrics:
+        out[f"{m}_mean"] = grouped[m].mean().to_numpy()
+        out[f"{m}_std"] = grouped[m].std(ddof=1).fillna(0.0).to_numpy() if len(runs) else np.array([])
+    return grouped, out
+
+
 def summary(runs: pd.DataFrame) -> pd.DataFrame:
     """Seed mean and standard deviation of every forced metric per case and engine."""
     keys = ["case", "engine", "frequency", "gamma"]
-    grouped = runs.groupby(keys, sort=False)
-    out = grouped.size().rename("seeds").reset_index()
-    for m in [*FORCED_METRICS, "loss_factor_tallies"]:
-        out[f"{m}_mean"] = grouped[m].mean().to_numpy()
-        out[f"{m}_std"] = grouped[m].std(ddof=1).fillna(0.0).to_numpy() if len(runs) else np.array([])
+    _, out = _seed_stats(runs, keys, [*FORCED_METRICS, "loss_factor_tallies"])
     return out.sort_values(["engine", "frequency", "gamma"]).reset_index(drop=True)
 
 
@@ -417,11 +425,7 @@ def resonance_summary(runs: pd.DataFrame) -> pd.DataFrame:
     """Seed mean and standard deviation of the steady amplitude and phase per frequency,
     fill and engine."""
     keys = ["engine", "fill", "frequency"]
-    grouped = runs.groupby(keys, sort=False)
-    out = grouped.size().rename("seeds").reset_index()
-    for m in ("amplitude", "phase"):
-        out[f"{m}_mean"] = grouped[m].mean().to_numpy()
-        out[f"{m}_std"] = grouped[m].std(ddof=1).fillna(0.0).to_numpy() if len(runs) else np.array([])
+    grouped, out = _seed_stats(runs, keys, ["amplitude", "phase"])
     out["closed_form_empty"] = grouped["closed_form_empty"].first().to_numpy()
     return out.sort_values(keys).reset_index(drop=True)
 
