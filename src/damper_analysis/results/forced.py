@@ -88,6 +88,17 @@ def whole_cycles(t: np.ndarray, period: float, skip: int = 1) -> tuple[float, fl
     return skip * period, (skip + max(n, 0)) * period, max(n, 0)
 
 
+def _fit_window(t: np.ndarray, period: float, skip: int) -> tuple[float, float, int, np.ndarray] | None:
+    """(start, end, n, rows) of the whole cycles after `skip` periods (`whole_cycles`) and
+    the mask of the trace rows inside them (a row at either end within 1e-9 of the end
+    time counts); None when no whole cycle or fewer than 8 rows are left to fit."""
+    t0, t1, n = whole_cycles(t, period, skip)
+    rows = (t >= t0 - 1e-9 * t1) & (t <= t1 + 1e-9 * t1)
+    if n < 1 or rows.sum() < 8:
+        return None
+    return t0, t1, n, rows
+
+
 def _integral(t: np.ndarray, y: np.ndarray, t0: float, t1: float) -> float:
     """Trapezoid of y from t0 to t1 (the ends interpolated)."""
     inside = (t > t0) & (t < t1)
@@ -102,10 +113,10 @@ def forced_response(
     """The least-squares m_eff, c_eff of F_p = -m_eff X'' - c_eff X' over the whole
     cycles after `skip` periods, with the work per cycle and the loss factor; None when
     the trace holds no whole cycle after the skipped ones."""
-    t0, t1, n = whole_cycles(t, 1.0 / drive.frequency, skip)
-    rows = (t >= t0 - 1e-9 * t1) & (t <= t1 + 1e-9 * t1)
-    if n < 1 or rows.sum() < 8:
+    window = _fit_window(t, 1.0 / drive.frequency, skip)
+    if window is None:
         return None
+    t0, t1, n, rows = window
     a = np.gradient(v, t, edge_order=2)
     tt, vv, aa, ff = t[rows], v[rows], a[rows], force[rows]
     design = np.column_stack([-aa, -vv])
@@ -144,10 +155,10 @@ def steady_response(t: np.ndarray, x: np.ndarray, frequency: float, skip: int) -
     """X = a sin(omega t) + b cos(omega t) + c by least squares over the whole cycles after
     `skip` periods (the start transient: it decays as exp(-zeta omega_n t), so the caller
     skips enough periods for it to fall below its tolerance); None if no whole cycle is left."""
-    t0, t1, n = whole_cycles(t, 1.0 / frequency, skip)
-    rows = (t >= t0 - 1e-9 * t1) & (t <= t1 + 1e-9 * t1)
-    if n < 1 or rows.sum() < 8:
+    window = _fit_window(t, 1.0 / frequency, skip)
+    if window is None:
         return None
+    _, _, n, rows = window
     w = 2 * math.pi * frequency
     tt, xx = t[rows], x[rows]
     design = np.column_stack([np.sin(w * tt), np.cos(w * tt), np.ones_like(tt)])
