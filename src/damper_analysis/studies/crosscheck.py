@@ -88,8 +88,8 @@ def agreement(
 
 # What an engine's agreement with the reference is judged on (issue 12): the decay time and
 # the energy dissipated in the first 3 periods. The energy reads the dynamics before the
-# packings' chaos parts the runs (its seed spread is ~0.2 %, the decay time's 2-20 %), so
-# it resolves a difference of law that the decay time's seed noise hides.
+# packings' chaos parts the runs (its seed spread is 0.3-2 % over 3 seeds, the decay time's
+# 2-20 %), so it resolves a difference of law that the decay time's seed noise hides.
 ENERGY = "e_diss_3periods"
 
 
