@@ -214,6 +214,36 @@ def test_baseline_balances_energy_by_mechanism(tmp_path):
 
 @pytest.mark.engine
 @needs_yade
+def test_mid_step_term_sampled_densely_in_the_release_phase(tmp_path):
+    # The mid-step term is sampled every `midstep_release_every` steps in the first
+    # `midstep_release_periods` box periods, every `midstep_every` after. Sampled every
+    # step in a release phase of 0.15 periods (~15 ms) and every 10 steps after it, the
+    # tallies equal those sampled every step throughout, bit for bit, until the phase ends,
+    # and part from them after it; the balance closes in both (the sparse samples' error
+    # on 15 ms of this bed: ~1e-4 of E0, asked 6e-4 as the baseline test).
+    s = scene("baseline", {"numerics": {"settling_time": 0.02, "duration": 0.03}})
+    exact = get_engine("yade").run(s, tmp_path / "exact", midstep_every=1, midstep_release_every=1)
+    switched = get_engine("yade").run(
+        s, tmp_path / "switched", midstep_every=10, midstep_release_every=1, midstep_release_periods=0.15
+    )
+    period = 2 * math.pi * math.sqrt(s.container.mass / s.container.stiffness)
+    sidecar = switched.meta["mappings"]["energy_tallies"]
+    release_end = sidecar["release_steps"] * switched.meta["dt"]
+    assert sidecar["every_steps"] == 10 and sidecar["release_every_steps"] == 1
+    assert release_end == pytest.approx(0.15 * period, rel=0.01)  # the box's natural period
+    tallies = ["e_diss_normal", "e_diss_tangential", "e_diss_friction", "e_diss_history"]
+    a, b = exact.table, switched.table
+    before = (a.t < release_end - 2e-3).to_numpy()
+    after = (a.t > release_end + 5e-3).to_numpy()
+    assert before.sum() > 5 and after.sum() > 5
+    assert np.array_equal(a.loc[before, tallies].to_numpy(), b.loc[before, tallies].to_numpy())
+    assert not np.array_equal(a.loc[after, tallies].to_numpy(), b.loc[after, tallies].to_numpy())
+    for run in (exact, switched):
+        assert np.max(np.abs(run.balance_residual())) < 6e-4 * run.mechanical_energy()[0]
+
+
+@pytest.mark.engine
+@needs_yade
 def test_harmonic_forcing_input_work_balances(tmp_path):
     # One sphere in a box driven at 6 mm, 12 Hz (the sphere rattles between the x walls):
     # the input work from the fill's momentum must close the balance (measured 0.54 % of

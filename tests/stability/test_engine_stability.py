@@ -141,7 +141,7 @@ def test_yade_balance_residual_is_second_order_in_the_step(tmp_path):
     for fraction in (0.9, 0.45):
         over = deep_merge(case.overrides, deep_merge(case.ci_overrides, case.per_engine["yade"].get("ci", {})))
         scene = load_scene(case.scene_path, deep_merge(over, {"numerics": {"timestep_fraction": fraction}}))
-        trace, _ = run_scene(scene, "yade", tmp_path / f"f{fraction}", midstep_every=1)
+        trace, _ = run_scene(scene, "yade", tmp_path / f"f{fraction}", midstep_every=1, midstep_release_every=1)
         residual[fraction] = relative_residual(trace)
     assert residual[0.9] > 1e-4  # the step's error is measurable above round-off
     assert 3.2 < residual[0.9] / residual[0.45] < 5.2, residual

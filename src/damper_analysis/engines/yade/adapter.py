@@ -39,8 +39,9 @@ this adapter does about it (every item is written to the sidecar's `mappings`):
   dissipation at ~40 steps per contact; a full baseline's balance residual was 1.47 % of
   E0). The leapfrog's kinetic energy changes by F^n . u^n dt, u^n the mid-step velocity,
   so each tally is completed by F^n . (u^(n+1/2) - u^(n-1/2)) dt / 2, from the kick each
-  body got, sampled every `midstep_every` steps (an unbiased estimate of the per-step sum;
-  1 = every step, exact). The incremental tangential spring is not conservative when k_s
+  body got, sampled every `midstep_release_every` steps in the first
+  `midstep_release_periods` box periods and every `midstep_every` steps after them (an
+  unbiased estimate of the per-step sum; 1 = every step, exact). The incremental tangential spring is not conservative when k_s
   changes: its work while it sticks (sampled the same way) less what it stores is
   e_diss_history; a sliding step's work is all in e_diss_friction (so either can be
   negative). The box's held spring force is taken at the mean of the positions the
@@ -108,6 +109,16 @@ OVERLAP_SAMPLES_PER_CONTACT = 10
 # against 36 without (measured side by side); every 50 steps 1.7x less, but the sampled
 # stick work then moves the balance by ~1e-3 of E0 (2e-4 at 10).
 MIDSTEP_EVERY = 10
+# ... except in the release phase, the first MIDSTEP_RELEASE_PERIODS box periods, sampled
+# every MIDSTEP_RELEASE_EVERY steps. There the bed is thrown and its impacts last ~26 steps
+# (4 mm steel at the default step): 2.6 samples an impact at 10 steps, and the estimate's
+# error is the run's largest balance term (number study, 9 YADE runs: |residual| up to
+# 1.3e-3 of E0, all but <= 3.4e-5 of it built in the first 3 periods). Measured on the
+# worst of them (n70 seed 2, 0.3 s): residual -9.7e-4 of E0 sampled every 10 steps,
+# -2.15e-4 every 3, -2.37e-4 every step (the rest is the O(dt^2) integration error, as
+# the reference's -2.7e-4 to -3.3e-4). A box without a period (held) is all release phase.
+MIDSTEP_RELEASE_EVERY = 3
+MIDSTEP_RELEASE_PERIODS = 3.0
 
 
 def yade_executable() -> str:
@@ -171,17 +182,12 @@ def plane_contact_wall_material(particle: Material, wall: Material) -> tuple[flo
 def sdof_every(plan: RunPlan) -> int | None:
     """Steps the spring/damper (or driving) force is held: at least SDOF_UPDATES_PER_PERIOD
     updates per period, at most SDOF_MAX_STEPS steps; None for a fixed box."""
-    scene, d = plan.scene, plan.derived
-    if scene.box_motion == "fixed":
+    period = box_period(plan)
+    if period is None:
         return None
     if plan.options.get("sdof_every"):  # the run option (bench/engine_ladder.py: N = 1)
         return int(plan.options["sdof_every"])
-    ex = scene.container.excitation
-    frequency = d.natural_frequency if scene.box_motion == "free" else ex.frequency
-    if scene.drive is not None and frequency is not None:  # a force-driven box: the faster of the two
-        frequency = max(frequency, scene.drive[1])
-    period = 1.0 / required(frequency, "the box's natural or driving frequency")
-    return max(1, min(SDOF_MAX_STEPS, int(period / (SDOF_UPDATES_PER_PERIOD * d.timestep))))
+    return max(1, min(SDOF_MAX_STEPS, int(period / (SDOF_UPDATES_PER_PERIOD * plan.derived.timestep))))
 
 
 def script_numbers(plan: RunPlan) -> dict:
@@ -193,8 +199,32 @@ def script_numbers(plan: RunPlan) -> dict:
         "output_every": plan.output_every,
         "sdof_every": sdof_every(plan),
         "midstep_every": plan.options["midstep_every"],
+        "midstep_release_every": plan.options["midstep_release_every"],
+        "midstep_release_steps": midstep_release_steps(plan),
         "rows": plan.rows,
     }
+
+
+def box_period(plan: RunPlan) -> float | None:
+    """The box's period, s: natural (free decay) or driving (harmonic, force-driven: the
+    faster of the two); None for a held box."""
+    scene, d = plan.scene, plan.derived
+    if scene.box_motion == "fixed":
+        return None
+    ex = scene.container.excitation
+    frequency = d.natural_frequency if scene.box_motion == "free" else ex.frequency
+    if scene.drive is not None and frequency is not None:
+        frequency = max(frequency, scene.drive[1])
+    return 1.0 / required(frequency, "the box's natural or driving frequency")
+
+
+def midstep_release_steps(plan: RunPlan) -> int:
+    """Steps of the release phase, sampled every `midstep_release_every` steps: the first
+    `midstep_release_periods` box periods, the whole run for a held box."""
+    period = box_period(plan)
+    if period is None:
+        return plan.run_steps
+    return min(plan.run_steps, round(plan.options["midstep_release_periods"] * period / plan.dt))
 
 
 def _distinct(materials: list[Material]) -> list[Material]:
@@ -343,8 +373,12 @@ def mappings(
         "e_contact": "normElastEnergy() plus |F_s|^2 / (2 k_s) of the tangential springs (not the drifting shearEnergy sum)",
         "energy_tallies": {
             "rule": "Law2's dissipation tallies pair F^n with the velocity half a step before its kick (first order); "
-            "each is completed by F^n . (u^(n+1/2) - u^(n-1/2)) dt / 2, sampled every every_steps steps",
+            "each is completed by F^n . (u^(n+1/2) - u^(n-1/2)) dt / 2, sampled every release_every_steps steps "
+            "in the first release_steps steps (the release phase, where the impacts are violent), then every "
+            "every_steps steps",
             "every_steps": p["midstep_every"],
+            "release_every_steps": p["midstep_release_every"],
+            "release_steps": p["midstep_release_steps"],
         },
     }
     if betas is not None:
@@ -408,8 +442,23 @@ class YadeEngine(ProcessEngine):
             "midstep_every",
             int,
             MIDSTEP_EVERY,
-            "steps between samples of the dissipation tallies' mid-step term (1: every step, exact, slow)",
+            "steps between samples of the dissipation tallies' mid-step term after the release phase "
+            "(1: every step, exact, slow)",
             minimum=1,
+        ),
+        Option(
+            "midstep_release_every",
+            int,
+            MIDSTEP_RELEASE_EVERY,
+            "steps between samples of the mid-step term in the release phase",
+            minimum=1,
+        ),
+        Option(
+            "midstep_release_periods",
+            float,
+            MIDSTEP_RELEASE_PERIODS,
+            "box periods of the release phase (its violent impacts need the denser sampling)",
+            minimum=0.0,
         ),
         Option(
             "sdof_every", int, None, "steps the box spring/damper force is held (default: from the period)", minimum=1
@@ -497,7 +546,7 @@ def columns_doc(scene: Scene, overlap: dict | None) -> dict:
     if fx.gravity:
         measured.append("e_part_pot")
     measured.append("e_contact (normElastEnergy() + |F_s|^2 / (2 k_s) of the tangential springs)")
-    mid = " + its mid-step term F . du dt / 2 (second order; sampled every midstep_every steps)"
+    mid = " + its mid-step term F . du dt / 2 (second order; sampled, densely in the release phase)"
     tallied = ["e_diss_normal = Law2 normDampDissip" + mid]
     if fx.friction:
         tallied += [
