@@ -116,7 +116,10 @@ MIDSTEP_EVERY = 10
 # 1.3e-3 of E0, all but <= 3.4e-5 of it built in the first 3 periods). Measured on the
 # worst of them (n70 seed 2, 0.3 s): residual -9.7e-4 of E0 sampled every 10 steps,
 # -2.15e-4 every 3, -2.37e-4 every step (the rest is the O(dt^2) integration error, as
-# the reference's -2.7e-4 to -3.3e-4). A box without a period (held) is all release phase.
+# the reference's -2.7e-4 to -3.3e-4); over the whole 1.35 s run the three worst seeds
+# (n30 seed 1, n70 seed 2, n100 seed 1) end at -6.1e-4, -2.0e-4, -2.6e-4 of E0 (-1.31e-3,
+# -1.02e-3, -1.07e-3 every 10 steps throughout). A box without a period (held) is all
+# release phase.
 MIDSTEP_RELEASE_EVERY = 3
 MIDSTEP_RELEASE_PERIODS = 3.0
 
