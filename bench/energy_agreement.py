@@ -48,7 +48,12 @@ def main() -> None:
     ap.add_argument("--seeds", nargs="+", type=int, default=list(range(1, 13)))
     ap.add_argument("--engines", nargs="+", default=["reference", "liggghts", "yade"])
     ap.add_argument("--target", type=float, default=0.005, help="relative agreement sought")
-    ap.add_argument("--periods", type=float, default=3.5, help="run length, periods of the box alone (the fill lengthens the period ~6 %)")
+    ap.add_argument(
+        "--periods",
+        type=float,
+        default=3.5,
+        help="run length, periods of the box alone (the fill lengthens the period ~6 %)",
+    )
     ap.add_argument("--csv", type=Path, help="write the per-run energies here")
     args = ap.parse_args()
     rows = []
