@@ -66,6 +66,9 @@ def main() -> None:
         if args.csv:
             pd.DataFrame(rows).to_csv(args.csv, index=False)
     table = pd.DataFrame(rows).pivot(index="seed", columns="engine", values="e_diss_3periods")
+    if "reference" not in table:
+        print("no reference runs here: nothing to pair with (the energies are printed above)")
+        return
     print(f"\n{args.scene}: energy dissipated in the first 3 periods, relative to the reference (paired by seed)")
     for engine in args.engines:
         if engine == "reference":
