@@ -24,29 +24,24 @@ from pathlib import Path
 from damper_analysis.engines import get_engine
 from damper_analysis.model.scene import load_scene
 
+# Scene overrides of each variant (dotted keys); the step variants scale the scene's own
+# step fraction by STEP_SCALE.
 VARIANTS = {
     "as_run": {},
-    "half_step": {"numerics": {"timestep_fraction_scale": 0.5}},
-    "quarter_step": {"numerics": {"timestep_fraction_scale": 0.25}},
-    "no_settling": {"effects": {"settling": False}, "numerics": {"settling_time": None}},
-    "frictionless": {"effects": {"friction": False}, "contact": {"friction": None}},
+    "half_step": {},
+    "quarter_step": {},
+    "no_settling": {"effects.settling": False, "numerics.settling_time": None},
+    "frictionless": {"effects.friction": False, "contact.friction": None},
 }
+STEP_SCALE = {"half_step": 0.5, "quarter_step": 0.25}
 
 
 def overrides(variant: str, fraction: float, seed: int, duration: float) -> dict:
-    """Scene overrides of one variant: the step as a fraction of the scene's."""
-    numerics: dict = {"duration": duration}
-    over: dict = {"particles": {"seed": seed}}
-    for key, value in VARIANTS[variant].items():
-        if key == "numerics":
-            for k, v in value.items():
-                if k == "timestep_fraction_scale":
-                    numerics["timestep_fraction"] = fraction * v
-                else:
-                    numerics[k] = v
-        else:
-            over[key] = value
-    over["numerics"] = numerics
+    """Scene overrides of one variant for one packing seed and run length (`fraction`: the
+    scene's step as a fraction of the critical one)."""
+    over = {"particles.seed": seed, "numerics.duration": duration, **VARIANTS[variant]}
+    if variant in STEP_SCALE:
+        over["numerics.timestep_fraction"] = fraction * STEP_SCALE[variant]
     return over
 
 

@@ -15,7 +15,6 @@ one, `results/scenes/timestep/f010/seed1.yaml`); the seed is set per run.
 from __future__ import annotations
 
 import argparse
-import math
 import statistics
 import tempfile
 from pathlib import Path
@@ -23,16 +22,15 @@ from pathlib import Path
 import pandas as pd
 
 from damper_analysis.engines import get_engine
-from damper_analysis.model.scene import load_scene
+from damper_analysis.model.derived import natural_frequency
+from damper_analysis.model.scene import load_scene, required
 from damper_analysis.results.metrics import compute_metrics
 
 
-def seed_scene(path: Path, seed: int, periods: float):
-    """The resolved scene at `path` for one packing seed, cut to `periods` periods of the
-    box alone."""
-    scene = load_scene(path)
-    period = 2 * math.pi * math.sqrt(scene.container.mass / scene.container.stiffness)
-    return load_scene(path, {"particles": {"seed": seed}, "numerics": {"duration": periods * period}})
+def run_length(path: Path, periods: float) -> float:
+    """`periods` periods of the box alone of the resolved scene at `path`, s."""
+    c = load_scene(path).container
+    return periods / natural_frequency(required(c.stiffness, "container.stiffness"), required(c.mass, "container.mass"))
 
 
 def energy_3periods(engine: str, scene) -> float:
@@ -56,9 +54,10 @@ def main() -> None:
     )
     ap.add_argument("--csv", type=Path, help="write the per-run energies here")
     args = ap.parse_args()
+    duration = run_length(args.scene, args.periods)
     rows = []
     for seed in args.seeds:
-        scene = seed_scene(args.scene, seed, args.periods)
+        scene = load_scene(args.scene, {"particles.seed": seed, "numerics.duration": duration})
         for engine in args.engines:
             e = energy_3periods(engine, scene)
             rows.append({"seed": seed, "engine": engine, "e_diss_3periods": e})
