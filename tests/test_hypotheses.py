@@ -4,6 +4,7 @@ seed), and the tiny version end to end on the real engines."""
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -72,6 +73,21 @@ def test_shared_runs_are_run_once(hs):
     assert {(c, o) for _, c, _, _, o in hs.reads("ceramic_sweep") if c == "steel"} == {("steel", "today")}
     assert sweep.calibration_owner() == "today"
     assert ("ceramic_sweep", "material") not in hs.calibrations()
+
+
+def test_confirming_a_set_that_reads_another_s_runs_runs_those_on_the_confirming_engine():
+    """The knee set reads today's runs at the knee: confirming it runs today's cases on
+    LIGGGHTS (the knee set owns none), and the knee reads those LIGGGHTS runs."""
+    confirmed = H.load_hypotheses(STUDY, CONFIG["overrides"], only=["knee"])
+    confirmed = dataclasses.replace(confirmed, confirm={"engine": "liggghts", "set": "knee"})
+    assert confirmed.run_keys("knee") == []
+    today = {(st, c) for st, c, e, _ in confirmed.run_keys("today") if e == "liggghts"}
+    assert today == {(st, c) for st, s in confirmed.set("knee").studies.items() for c in s.cases}
+    reads = [r for r in confirmed.reads("knee") if r[2] == "liggghts"]
+    assert len(reads) == len(today) * len(confirmed.seeds) and {r[4] for r in reads} == {"today"}
+    # not confirmed: today's runs stay on the study's engine
+    plain = H.load_hypotheses(STUDY, CONFIG["overrides"], only=["knee"])
+    assert {e for *_, e, _ in plain.run_keys("today")} == {"reference"}
 
 
 def synthetic_runs(means: dict, spread: float, seeds: int = 6, seed: int = 1) -> pd.DataFrame:

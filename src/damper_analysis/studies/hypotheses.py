@@ -118,6 +118,19 @@ class HypothesisStudy:
             out.append(self.confirm["engine"])
         return out
 
+    def run_engines(self, owner: str, study: str, case: str) -> list[str]:
+        """Engines the run (study, case) of set `owner` goes on: the study's engine, and the
+        confirming engine if the confirmed set reads this run, as its own or shared from
+        `owner` (a set that only reads another's runs differently, e.g. at the knee, is
+        confirmed by running those runs on the confirming engine)."""
+        out = [self.engine]
+        name, engine = self.confirm.get("set"), self.confirm.get("engine")
+        if name in self.sets and engine not in (None, self.engine):
+            st = self.sets[name].studies.get(study)
+            if st is not None and case in st.cases and self.sets[name].owner(study, case) == owner:
+                out.append(engine)
+        return out
+
     def run_keys(self, name: str) -> list[tuple[str, str, str, int]]:
         """(study, case, engine, seed) of the runs a set owns (shared cases excluded)."""
         s = self.set(name)
@@ -126,7 +139,7 @@ class HypothesisStudy:
             for study, st in s.studies.items()
             for case in st.cases
             if s.owner(study, case) == name
-            for engine in self.engines_of(name)
+            for engine in self.run_engines(name, study, case)
             for seed in self.seeds
         ]
 
@@ -138,7 +151,7 @@ class HypothesisStudy:
             for case in st.cases:
                 owner = s.owner(study, case)
                 for engine in self.engines_of(name):
-                    if engine not in self.engines_of(owner):
+                    if engine not in self.run_engines(owner, study, case):
                         continue
                     out += [(study, case, engine, seed, owner) for seed in self.seeds]
         return out
