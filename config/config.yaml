@@ -69,6 +69,14 @@ crosscheck:
   # agree). Assumption: floor 1 % of it, the sum of two engines' discretisation errors at
   # the default setting (the accuracy study: |error| + 2 SE is 0.5-1.0 % per engine).
   energy_floor: 0.01
+  # Differences measured and explained (docs/results/agreement/README.md): the report shows
+  # the cause beside a case that disagrees, instead of leaving it unexplained.
+  known_differences:
+    liggghts:
+      material/resin: >-
+        a step effect of LIGGGHTS' settled resin bed at resin's default step (3.75e-6 s):
+        4.0 +/- 0.6 % less particle dissipation in 2 periods than the reference, +0.6 +/- 0.9 %
+        at half the step, 3 seeds; single resin impacts agree to 1e-15 (bench/case_ladder.py)
 
 # Single-contact verification: one sphere dropped on the floor; the achieved restitution
 # (from the energy lost in the bounce) must equal the scene's, on every engine.

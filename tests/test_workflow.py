@@ -477,3 +477,8 @@ def test_agreement_needs_the_energy_in_3_periods_too():
     assert a.loc["B", "energy_3periods_relative_difference"] == pytest.approx(0.03)
     short = cases.assign(e_diss_3periods_mean=math.nan)
     assert engine_agreement(short, "reference", z=2.0, floor=0.02)["agrees_with_reference"].all()
+    # a measured cause given in config is shown where the case disagrees, and only there
+    known = {"B": {"s/c": "why B differs"}, "A": {"s/c": "never shown: A agrees"}}
+    k = engine_agreement(cases, "reference", z=2.0, floor=0.02, energy_floor=0.01, known=known).set_index("engine")
+    assert k.loc["B", "known_cause"] == "why B differs" and k.loc["A", "known_cause"] == ""
+    assert (a["known_cause"] == "").all()

@@ -43,6 +43,7 @@ rule crosscheck:
         z=config["crosscheck"]["z"],
         floor=config["crosscheck"]["floor"],
         energy_floor=config["crosscheck"]["energy_floor"],
+        known=config["crosscheck"].get("known_differences", {}),
     script:
         "../scripts/crosscheck.py"
 

@@ -97,6 +97,14 @@ properties:
       z: {type: number, exclusiveMinimum: 0}
       floor: {type: number, minimum: 0}
       energy_floor: {type: number, minimum: 0}
+      known_differences:
+        type: object
+        description: per engine, "study/case" -> the measured cause of a difference (shown where the case disagrees)
+        propertyNames: {enum: [reference, liggghts, yade]}
+        additionalProperties:
+          type: object
+          propertyNames: {pattern: "^[A-Za-z0-9_.-]+/[A-Za-z0-9_.-]+$"}
+          additionalProperties: {type: string, minLength: 1}
     required: [reference, z, floor, energy_floor]
   verification:
     type: object

@@ -9,7 +9,7 @@ sm = snakemake
 p = sm.params
 with logged(sm):
     cases = pd.read_csv(sm.input.cases)
-    agree = engine_agreement(cases, p.reference, z=p.z, floor=p.floor, energy_floor=p.energy_floor)
+    agree = engine_agreement(cases, p.reference, z=p.z, floor=p.floor, energy_floor=p.energy_floor, known=p.known)
     agree.to_csv(sm.output.agreement, index=False)
     tr = trend(cases, p.info)
     tr.to_csv(sm.output.trend, index=False)

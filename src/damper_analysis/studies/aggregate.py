@@ -238,6 +238,7 @@ def summary_table(cases: pd.DataFrame, agreement: pd.DataFrame, trend: pd.DataFr
         "decay_time_agrees",
         "energy_3periods_relative_difference",
         "energy_3periods_agrees",
+        "known_cause",
     ]
     agree_cols = [c for c in agree_cols if c in agreement]
     out = cases.merge(agreement[keys + agree_cols], on=keys, how="left")

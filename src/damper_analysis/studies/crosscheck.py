@@ -94,12 +94,31 @@ ENERGY = "e_diss_3periods"
 
 
 def engine_agreement(
-    cases: pd.DataFrame, reference: str, z: float = 2.0, floor: float = 0.02, energy_floor: float = 0.01
+    cases: pd.DataFrame,
+    reference: str,
+    z: float = 2.0,
+    floor: float = 0.02,
+    energy_floor: float = 0.01,
+    known: dict[str, dict[str, str]] | None = None,
 ) -> pd.DataFrame:
     """`agreement` on the decay time, with the energy dissipated in the first 3 periods
     beside it (columns `decay_time_agrees`, `energy_3periods_*`): an engine agrees on a
     case when both agree (the energy's tolerance floor is `energy_floor`). Cases without
-    the energy column (or runs shorter than 3 periods) are judged on the decay time alone."""
+    the energy column (or runs shorter than 3 periods) are judged on the decay time alone.
+
+    `known` (config `crosscheck.known_differences`: engine -> "study/case" -> text) names
+    the measured cause of a difference found earlier; column `known_cause` carries it on
+    the rows that disagree, so the report says why (and an agreeing row says nothing)."""
+    out = _judged(cases, reference, z, floor, energy_floor)
+    known = known or {}
+    out["known_cause"] = [
+        "" if ok else known.get(e, {}).get(f"{st}/{c}", "")
+        for e, st, c, ok in zip(out["engine"], out["study"], out["case"], out["agrees_with_reference"])
+    ]
+    return out
+
+
+def _judged(cases: pd.DataFrame, reference: str, z: float, floor: float, energy_floor: float) -> pd.DataFrame:
     out = agreement(cases, reference, z=z, floor=floor)
     out["decay_time_agrees"] = out["agrees_with_reference"]
     if f"{ENERGY}_mean" not in cases:
