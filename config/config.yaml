@@ -77,6 +77,13 @@ crosscheck:
         a step effect of LIGGGHTS' settled resin bed at resin's default step (3.75e-6 s):
         4.0 +/- 0.6 % less particle dissipation in 2 periods than the reference, +0.6 +/- 0.9 %
         at half the step, 3 seeds; single resin impacts agree to 1e-15 (bench/case_ladder.py)
+    yade:
+      material/resin: >-
+        decay time +2.7 % against a tolerance of 2.6 % (2.07 standard errors, 3 seeds), energy
+        in 3 periods -0.33 % (agrees): seed noise as far as measured; LIGGGHTS gives the same
+        time (+2.9 %), and halving only the reference's step moves its resin times by
+        +0.04, +0.14, -0.12 s per seed; at 2 SE, about 1 of the 20 engine-case comparisons
+        is expected to fail by chance
 
 # Single-contact verification: one sphere dropped on the floor; the achieved restitution
 # (from the energy lost in the bounce) must equal the scene's, on every engine.
