@@ -86,7 +86,7 @@ def test_confirming_a_set_that_reads_another_s_runs_runs_those_on_the_confirming
     reads = [r for r in confirmed.reads("knee") if r[2] == "liggghts"]
     assert len(reads) == len(today) * len(confirmed.seeds) and {r[4] for r in reads} == {"today"}
     # not confirmed: today's runs stay on the study's engine
-    plain = H.load_hypotheses(STUDY, CONFIG["overrides"], only=["knee"])
+    plain = dataclasses.replace(confirmed, confirm={})
     assert {e for *_, e, _ in plain.run_keys("today")} == {"reference"}
 
 

@@ -40,8 +40,11 @@ bootstrap: {resamples: 2000, seed: 0}
 overrides:
   numerics.timestep_fraction: 0.5
 # The set that scores best on the reference, confirmed on LIGGGHTS with the same seeds and
-# the reference's calibrated C (filled in after the reference runs; see the report).
-confirm: {engine: liggghts, set: null}
+# the reference's calibrated C. Chosen after the reference runs of every set (2026-12-24):
+# the knee, the highest mean Kendall tau over the three studies on its own measure (0.22;
+# every other set <= 0; docs/results/hypotheses/). It reads today's runs, so confirming it
+# runs today's cases on LIGGGHTS.
+confirm: {engine: liggghts, set: knee}
 
 assumptions:  # what the sets assume beyond paper.yaml and the base scene
   seeds: 6 packing seeds per case; with the headline measure's ~1-5 % spread a difference of ~2-4 % is resolved at 2 standard errors
