@@ -40,10 +40,12 @@ bootstrap: {resamples: 2000, seed: 0}
 overrides:
   numerics.timestep_fraction: 0.5
 # The set that scores best on the reference, confirmed on LIGGGHTS with the same seeds and
-# the reference's calibrated C. Chosen after the reference runs of every set (2026-12-24):
-# the knee, the highest mean Kendall tau over the three studies on its own measure (0.22;
-# every other set <= 0; docs/results/hypotheses/). It reads today's runs, so confirming it
-# runs today's cases on LIGGGHTS.
+# the reference's calibrated C. Chosen after the reference runs of every set (2026-12-24,
+# docs/results/hypotheses/): the knee and rolling_low tie on the highest mean Kendall tau
+# over the three studies on their own measures (0.22; every other set <= 0); the knee is
+# confirmed because it is the only set that gives the size order, the trend no other set
+# reproduces (rolling_low's tau comes from the number study, whose order other sets give
+# too). It reads today's runs, so confirming it runs today's cases on LIGGGHTS.
 confirm: {engine: liggghts, set: knee}
 
 assumptions:  # what the sets assume beyond paper.yaml and the base scene
