@@ -16,10 +16,10 @@ spreads:
     knee: 0.08196998276126617
     ratio_fit_to_crossing: 0.9557500374334427
 cpu_seconds:
-  runs: 2047.8099999999993
-  calibrations: 866.69
-  total: 2914.499999999999
-  n_runs: 228
+  runs: 4554.740000000003
+  calibrations: 1841.5300000000002
+  total: 6396.270000000004
+  n_runs: 522
 calibrations:
   today:
     number:
@@ -71,6 +71,99 @@ calibrations:
       bracketed: true
       within_seed_noise: true
       measure: fit
+  cn07:
+    number:
+      value: 0.5549512565438562
+      achieved_decay_time: 0.6796384085364678
+      target_decay_time: 0.7
+      converged: true
+      bracketed: true
+      within_seed_noise: false
+      measure: fit
+    material:
+      value: 0.2392705206240047
+      achieved_decay_time: 1.132787311489173
+      target_decay_time: 1.1
+      converged: true
+      bracketed: true
+      within_seed_noise: true
+      measure: fit
+    size:
+      value: 0.2239330289330963
+      achieved_decay_time: 1.5009557411286352
+      target_decay_time: 1.5
+      converged: true
+      bracketed: true
+      within_seed_noise: true
+      measure: fit
+  cn09:
+    number:
+      value: 0.5451197738174698
+      achieved_decay_time: 0.6975321414076738
+      target_decay_time: 0.7
+      converged: true
+      bracketed: true
+      within_seed_noise: true
+      measure: fit
+    material:
+      value: 0.21020025836400524
+      achieved_decay_time: 1.1851835361860477
+      target_decay_time: 1.1
+      converged: false
+      bracketed: true
+      within_seed_noise: false
+      measure: fit
+    size:
+      value: 0.2909901549273704
+      achieved_decay_time: 1.535154061226796
+      target_decay_time: 1.5
+      converged: true
+      bracketed: true
+      within_seed_noise: true
+      measure: fit
+  literature:
+    material:
+      value: 0.25008376604830806
+      achieved_decay_time: 1.1430856954259254
+      target_decay_time: 1.1
+      converged: false
+      bracketed: true
+      within_seed_noise: false
+      measure: fit
+  size_box:
+    size:
+      value: 0.2341850850772254
+      achieved_decay_time: 1.3941412666204853
+      target_decay_time: 1.5
+      converged: false
+      bracketed: true
+      within_seed_noise: false
+      measure: fit
+  rolling_low:
+    number:
+      value: 0.596426161080581
+      achieved_decay_time: 0.6913619885764986
+      target_decay_time: 0.7
+      converged: true
+      bracketed: true
+      within_seed_noise: true
+      measure: fit
+    material:
+      value: 0.24154363363860842
+      achieved_decay_time: 1.1332669821032184
+      target_decay_time: 1.1
+      converged: false
+      bracketed: true
+      within_seed_noise: true
+      measure: fit
+    size:
+      value: 0.2997730376901734
+      achieved_decay_time: 1.4551210886948696
+      target_decay_time: 1.5
+      converged: true
+      bracketed: true
+      within_seed_noise: false
+      measure: fit
   rolling_high:
     number:
       value: 0.5833757296232468
@@ -121,6 +214,15 @@ calibrations:
       bracketed: false
       within_seed_noise: false
       measure: knee
+  cn07_box:
+    size:
+      value: 0.20915373684101618
+      achieved_decay_time: 1.5173097902132207
+      target_decay_time: 1.5
+      converged: true
+      bracketed: true
+      within_seed_noise: true
+      measure: fit
 refused:
   cn05:
     material/resin: '(scene): contact.damping_constant 371.135 N s/m^1.25 gives the
