@@ -123,13 +123,12 @@ class HypothesisStudy:
         confirming engine if the confirmed set reads this run, as its own or shared from
         `owner` (a set that only reads another's runs differently, e.g. at the knee, is
         confirmed by running those runs on the confirming engine)."""
-        out = [self.engine]
-        name, engine = self.confirm.get("set"), self.confirm.get("engine")
-        if name in self.sets and engine not in (None, self.engine):
-            st = self.sets[name].studies.get(study)
-            if st is not None and case in st.cases and self.sets[name].owner(study, case) == owner:
-                out.append(engine)
-        return out
+        name = self.confirm.get("set")
+        reader = self.sets.get(name) if name else None
+        if reader is not None and study in reader.studies and case in reader.studies[study].cases:
+            if reader.owner(study, case) == owner:
+                return self.engines_of(reader.name)
+        return [self.engine]
 
     def run_keys(self, name: str) -> list[tuple[str, str, str, int]]:
         """(study, case, engine, seed) of the runs a set owns (shared cases excluded)."""
