@@ -42,9 +42,9 @@ this adapter does about it (every item is written to the sidecar's `mappings`):
   body got, sampled every `midstep_release_every` steps in the first
   `midstep_release_periods` box periods and every `midstep_every` steps after them (an
   unbiased estimate of the per-step sum; 1 = every step, exact). The incremental
-  tangential spring is not conservative when k_s changes: its work while it sticks (sampled the same way) less what it stores is
-  e_diss_history; a sliding step's work is all in e_diss_friction (so either can be
-  negative). The box's held spring force is taken at the mean of the positions the
+  tangential spring is not conservative when k_s changes: its work while it sticks
+  (sampled the same way) less what it stores is e_diss_history; a sliding step's work is
+  all in e_diss_friction (so either can be negative). The box's held spring force is taken at the mean of the positions the
   leapfrog's kicks pair with (a force at the interval's mean x is a hidden damper K dt/2).
   Stored energies are sampled by the output PyRunner, velocities half a step behind
   positions (a sampling error, not cumulative).
