@@ -27,8 +27,12 @@ composer (``contact``: Hertz normal, history tangential, CDT rolling, contact.py
 both sphere-sphere and sphere-wall contacts, as LIGGGHTS uses one model for both.
 
 Determinism with threads.  Each pair writes its force and torques into its own record
-(``Neighbours.rec``), and each sphere then gathers the records of its pairs in a fixed
-order (its partners by increasing index): no two threads add into the same number.
+(``Neighbours.load``), and each sphere then gathers the records of its pairs in a fixed
+order (its partners by increasing index): no two threads add into the same number.  The
+serial build skips the records: its pair pass adds each pair into its two spheres at
+once, and since the list is sorted by (i, j) a sphere receives its pairs in that same
+order (first those it is the second sphere of, then its own), so the sums are the
+gather's, bit for bit, at a third less memory traffic.
 Sums over contacts (energies, tallies, counts) are taken in nblk fixed blocks of the
 pair or sphere range, each summed in order, and the blocks are then added in block
 order: the result is bit-identical for any thread count (the serial kernel runs the
@@ -713,7 +717,15 @@ def make_stepper(
         load = nb.load
         rec = nb.rec
         const = nb.const
-        # ---- sphere-sphere: each pair into its own record
+        force = bodies.force
+        torque = bodies.torque
+        if not PARALLEL:
+            # serial: the pairs add into the spheres' sums directly (see "Determinism"),
+            # which start from gravity as the threaded gather does
+            for i in range(n):
+                put(force, i, 0, (0.0, 0.0, -mass[i] * prm.gravity) if GRAVITY else ZERO3)
+                put(torque, i, 0, ZERO3)
+        # ---- sphere-sphere: each pair into its own record (threaded) or into its spheres
         for b in prange(nblk):
             lo, hi = block(b, npair, nblk)
             # the block's sums in locals, stored once at the end of the block: the same
@@ -734,8 +746,9 @@ def make_stepper(
                 if rsq >= radsum * radsum:
                     if active[k]:  # it opened: no force, and no history carried over
                         active[k] = 0
-                        for c in range(NLOAD):
-                            load[k, c] = 0.0
+                        if PARALLEL:
+                            for c in range(NLOAD):
+                                load[k, c] = 0.0
                         if FRICTION:
                             put(shear, k, 0, ZERO3)
                     continue
@@ -748,9 +761,15 @@ def make_stepper(
                     const[k, P_GEFF], sub(row(vel, i), row(vel, j)), row(omega, i), row(omega, j), s_old, prm,
                     dt_shear,
                 )  # fmt: skip
-                put(load, k, L_F, f)
-                put(load, k, L_TI, ti)
-                put(load, k, L_TJ, tj)
+                if PARALLEL:
+                    put(load, k, L_F, f)
+                    put(load, k, L_TI, ti)
+                    put(load, k, L_TJ, tj)
+                else:  # pair order is each sphere's gather order: the same sums, the same bits
+                    put(force, i, 0, axpy(1.0, row(force, i), f))
+                    put(torque, i, 0, axpy(1.0, row(torque, i), ti))
+                    put(force, j, 0, sub(row(force, j), f))
+                    put(torque, j, 0, axpy(1.0, row(torque, j), tj))
                 put(rec, k, R_EN, en)
                 rec[k, R_FND] = fnd
                 if FRICTION:
@@ -785,8 +804,6 @@ def make_stepper(
         wact = walls.active
         wshear = walls.shear
         wrec = walls.rec
-        force = bodies.force
-        torque = bodies.torque
         for b in prange(nblk):
             lo, hi = block(b, n, nblk)
             # the block's sums in locals, as in the pair pass (the same bits as into blk)
@@ -805,18 +822,22 @@ def make_stepper(
             p_ts_sum = 0.0
             p_roll_sum = 0.0
             for i in range(lo, hi):
-                f = ZERO3
-                if GRAVITY:
-                    f = (0.0, 0.0, -mass[i] * prm.gravity)
-                t = ZERO3
-                for a in range(adj_start[i], adj_mid[i]):  # i second: -F and the torque on j
-                    k = adj[a]
-                    f = sub(f, row(load, k, L_F))
-                    t = axpy(1.0, t, row(load, k, L_TJ))
-                for a in range(adj_mid[i], adj_start[i + 1]):  # i first
-                    k = adj[a]
-                    f = axpy(1.0, f, row(load, k, L_F))
-                    t = axpy(1.0, t, row(load, k, L_TI))
+                if PARALLEL:
+                    f = ZERO3
+                    if GRAVITY:
+                        f = (0.0, 0.0, -mass[i] * prm.gravity)
+                    t = ZERO3
+                    for a in range(adj_start[i], adj_mid[i]):  # i second: -F and the torque on j
+                        k = adj[a]
+                        f = sub(f, row(load, k, L_F))
+                        t = axpy(1.0, t, row(load, k, L_TJ))
+                    for a in range(adj_mid[i], adj_start[i + 1]):  # i first
+                        k = adj[a]
+                        f = axpy(1.0, f, row(load, k, L_F))
+                        t = axpy(1.0, t, row(load, k, L_TI))
+                else:  # the pairs' sums, added by the pair pass
+                    f = row(force, i)
+                    t = row(torque, i)
                 # six analytic planes moving with the box at (vh, 0, 0)
                 ri = radius[i]
                 for w in range(6):

@@ -233,10 +233,10 @@ def test_rerun_is_bit_identical(damped_runs):
 @pytest.mark.slow
 def test_two_threads_give_the_bits_of_one():
     """The threaded kernels sum every contact quantity in the same fixed blocks as the
-    serial ones, and each sphere gathers its pairs' forces in partner order, so a run on
-    two threads is bit-identical to the run on one (not just close): 70 spheres settling
-    onto the floor and released, friction on (the history carried over the list rebuild
-    at the release)."""
+    serial ones, and each sphere gathers its pairs' forces in partner order, the order in
+    which the serial pair pass adds them into the sphere, so a run on two threads is
+    bit-identical to the run on one (not just close): 70 spheres settling onto the floor
+    and released, friction on (the history carried over the list rebuild at the release)."""
     import numba
 
     if numba.config.NUMBA_NUM_THREADS < 2:

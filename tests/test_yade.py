@@ -45,7 +45,7 @@ EFFECT_CODE = {
     "gravity": ["gravity=", "^G = ", "e_part_pot"],
     "damper": ["DAMPER", "^C = ", "damper_force", "e_diss_damper"],
     "settling": ["SETTLE_STEPS", "PROGRESS settling"],
-    "spring": ["^K = ", "setPermF", "e_spring"],
+    "spring": ["^K = ", "setPermF", "e_spring", "box_energy", "MID_THIN_BELOW"],
     "harmonic": ["HarmonicMotionEngine", "e_input"],
 }
 
@@ -212,34 +212,69 @@ def test_baseline_balances_energy_by_mechanism(tmp_path):
     assert read_trace(tmp_path).meta["engine"] == "yade"
 
 
+SWITCHED = dict(midstep_every=10, midstep_release_every=1, midstep_release_periods=0.15)
+
+
+@pytest.fixture(scope="module")
+def switched(tmp_path_factory):
+    """The baseline bed, 30 ms from release: the mid-step term sampled every step in a
+    release phase of 0.15 periods (~15 ms), every 10 steps after it (and the box's energy
+    never falls below the default thinning threshold, 5 % of its release energy)."""
+    s = scene("baseline", {"numerics": {"settling_time": 0.02, "duration": 0.03}})
+    return s, get_engine("yade").run(s, tmp_path_factory.mktemp("switched"), **SWITCHED)
+
+
+TALLIES = ["e_diss_normal", "e_diss_tangential", "e_diss_friction", "e_diss_history"]
+
+
 @pytest.mark.engine
 @needs_yade
-def test_mid_step_term_sampled_densely_in_the_release_phase(tmp_path):
+def test_mid_step_term_sampled_densely_in_the_release_phase(switched, tmp_path):
     # The mid-step term is sampled every `midstep_release_every` steps in the first
     # `midstep_release_periods` box periods, every `midstep_every` after. Sampled every
-    # step in a release phase of 0.15 periods (~15 ms) and every 10 steps after it, the
-    # tallies equal those sampled every step throughout, bit for bit, until the phase ends,
-    # and part from them after it; the balance closes in both (the sparse samples' error
-    # on 15 ms of this bed: ~1e-4 of E0, asked 6e-4 as the baseline test).
-    s = scene("baseline", {"numerics": {"settling_time": 0.02, "duration": 0.03}})
+    # step in the release phase and every 10 steps after it, the tallies equal those
+    # sampled every step throughout, bit for bit, until the phase ends, and part from them
+    # after it; the balance closes in both (the sparse samples' error on 15 ms of this
+    # bed: ~1e-4 of E0, asked 6e-4 as the baseline test).
+    s, switched = switched
     exact = get_engine("yade").run(s, tmp_path / "exact", midstep_every=1, midstep_release_every=1)
-    switched = get_engine("yade").run(
-        s, tmp_path / "switched", midstep_every=10, midstep_release_every=1, midstep_release_periods=0.15
-    )
     period = 2 * math.pi * math.sqrt(s.container.mass / s.container.stiffness)
     sidecar = switched.meta["mappings"]["energy_tallies"]
     release_end = sidecar["release_steps"] * switched.meta["dt"]
     assert sidecar["every_steps"] == 10 and sidecar["release_every_steps"] == 1
     assert release_end == pytest.approx(0.15 * period, rel=0.01)  # the box's natural period
-    tallies = ["e_diss_normal", "e_diss_tangential", "e_diss_friction", "e_diss_history"]
     a, b = exact.table, switched.table
     before = (a.t < release_end - 2e-3).to_numpy()
     after = (a.t > release_end + 5e-3).to_numpy()
     assert before.sum() > 5 and after.sum() > 5
-    assert np.array_equal(a.loc[before, tallies].to_numpy(), b.loc[before, tallies].to_numpy())
-    assert not np.array_equal(a.loc[after, tallies].to_numpy(), b.loc[after, tallies].to_numpy())
+    assert np.array_equal(a.loc[before, TALLIES].to_numpy(), b.loc[before, TALLIES].to_numpy())
+    assert not np.array_equal(a.loc[after, TALLIES].to_numpy(), b.loc[after, TALLIES].to_numpy())
     for run in (exact, switched):
         assert np.max(np.abs(run.balance_residual())) < 6e-4 * run.mechanical_energy()[0]
+
+
+@pytest.mark.engine
+@needs_yade
+def test_mid_step_samples_thin_out_once_the_box_energy_is_below_the_threshold(switched, tmp_path):
+    # After the release phase the interval is midstep_every x thin_below E_release / E_box,
+    # at most thin_max x midstep_every, once E_box < thin_below E_release. Below a threshold
+    # of 4 from the start (the interval capped at 4 x 10 steps after the release phase) the
+    # run samples as that schedule says, where the unthinned run (its threshold, 5 %, not
+    # reached in 30 ms) samples every 10 steps; their tallies are the same bits until the
+    # phase ends, and the thinned run still closes the balance as the baseline test asks.
+    s, unthinned = switched
+    thinned = get_engine("yade").run(s, tmp_path / "thinned", midstep_thin_below=4.0, midstep_thin_max=4, **SWITCHED)
+    sidecar = thinned.meta["mappings"]["energy_tallies"]
+    assert sidecar["thin_below"] == 4.0 and sidecar["thin_max"] == 4
+    release, steps = sidecar["release_steps"], round(s.numerics.duration / thinned.meta["dt"]) + 1
+    # every step in the release phase; its last sample sets the next interval
+    assert unthinned.meta["midstep_samples"] == pytest.approx(release + (steps - release) / 10, abs=2)
+    assert thinned.meta["midstep_samples"] == pytest.approx(release + (steps - release) / 40, abs=2)
+    before = (unthinned.table.t < release * thinned.meta["dt"] - 2e-3).to_numpy()
+    assert before.sum() > 5
+    a, b = unthinned.table.loc[before, TALLIES].to_numpy(), thinned.table.loc[before, TALLIES].to_numpy()
+    assert np.array_equal(a, b)
+    assert np.max(np.abs(thinned.balance_residual())) < 6e-4 * thinned.mechanical_energy()[0]
 
 
 @pytest.mark.engine

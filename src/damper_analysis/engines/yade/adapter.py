@@ -122,6 +122,14 @@ MIDSTEP_EVERY = 10
 # release phase.
 MIDSTEP_RELEASE_EVERY = 3
 MIDSTEP_RELEASE_PERIODS = 3.0
+# ... and thinned once the box's energy is below MIDSTEP_THIN_BELOW of its release energy:
+# the interval grows as MIDSTEP_THIN_BELOW E_release / E_box, up to MIDSTEP_THIN_MAX times
+# MIDSTEP_EVERY. The term is ~1 % of the dissipation, so the energy left in the box bounds
+# what the thinned samples can miss. It is the settled bed's cost: 181 contacts in the
+# steel bed after 1.5 s make a sample 3.3 ms (16 us a contact in Python), 33 steps of
+# YADE's own, so sampling every 10 steps quadrupled the tail's cost.
+MIDSTEP_THIN_BELOW = 0.05
+MIDSTEP_THIN_MAX = 100
 
 
 def yade_executable() -> str:
@@ -204,6 +212,9 @@ def script_numbers(plan: RunPlan) -> dict:
         "midstep_every": plan.options["midstep_every"],
         "midstep_release_every": plan.options["midstep_release_every"],
         "midstep_release_steps": midstep_release_steps(plan),
+        # thinning reads the box's energy: a free box only
+        "midstep_thin_below": plan.options["midstep_thin_below"] if plan.scene.box_motion == "free" else None,
+        "midstep_thin_max": plan.options["midstep_thin_max"],
         "rows": plan.rows,
     }
 
@@ -378,10 +389,13 @@ def mappings(
             "rule": "Law2's dissipation tallies pair F^n with the velocity half a step before its kick (first order); "
             "each is completed by F^n . (u^(n+1/2) - u^(n-1/2)) dt / 2, sampled every release_every_steps steps "
             "in the first release_steps steps (the release phase, where the impacts are violent), then every "
-            "every_steps steps",
+            "every_steps steps, thinned once the box's energy is below thin_below of its release energy to "
+            "every_steps x thin_below E_release / E_box (at most thin_max x every_steps; thin_below null: never)",
             "every_steps": p["midstep_every"],
             "release_every_steps": p["midstep_release_every"],
             "release_steps": p["midstep_release_steps"],
+            "thin_below": p["midstep_thin_below"],
+            "thin_max": p["midstep_thin_max"],
         },
     }
     if betas is not None:
@@ -464,6 +478,21 @@ class YadeEngine(ProcessEngine):
             minimum=0.0,
         ),
         Option(
+            "midstep_thin_below",
+            float,
+            MIDSTEP_THIN_BELOW,
+            "fraction of the box's release energy below which the mid-step samples thin out "
+            "(interval x fraction E_release / E_box; 0: never, free box only)",
+            minimum=0.0,
+        ),
+        Option(
+            "midstep_thin_max",
+            int,
+            MIDSTEP_THIN_MAX,
+            "largest thinned interval of the mid-step samples, in midstep_every",
+            minimum=1,
+        ),
+        Option(
             "sdof_every", int, None, "steps the box spring/damper force is held (default: from the period)", minimum=1
         ),
     )
@@ -508,6 +537,7 @@ class YadeEngine(ProcessEngine):
         log = execution.log
         table = parse_output(Path(outdir) / RAW, log)
         steps, run_seconds = run_timing(log)
+        samples = re.findall(r"^MIDSTEP samples (\d+)", log.read_text(errors="replace"), re.M)
         version = self.version()
         notes = (
             []
@@ -528,6 +558,7 @@ class YadeEngine(ProcessEngine):
                 "command": " ".join(self.command(plan)),
                 "run_seconds": run_seconds,
                 "us_per_step": 1e6 * run_seconds / steps,
+                "midstep_samples": int(samples[-1]) if samples else None,
             },
         )
 
