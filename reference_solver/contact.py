@@ -83,19 +83,19 @@ def tangential_history(s1, s2, s3, vt1, vt2, vt3, en1, en2, en3, kt, gammat, mu,
         s2 -= rsht * en2
         s3 -= rsht * en3
     shrmag2 = s1 * s1 + s2 * s2 + s3 * s3
-    shrmag = math.sqrt(shrmag2)
     fs1 = -kt * s1
     fs2 = -kt * s2
     fs3 = -kt * s3
-    ft_shear = kt * shrmag
     ft_friction = mu * abs(fn)
     fd1 = 0.0
     fd2 = 0.0
     fd3 = 0.0
     slip = 0.0
-    if ft_shear > ft_friction:
+    # kt |shear| > mu |Fn|, compared squared: the square root only where the spring slips
+    if kt * kt * shrmag2 > ft_friction * ft_friction:
+        shrmag = math.sqrt(shrmag2)
         if shrmag != 0.0:
-            ratio = ft_friction / ft_shear
+            ratio = ft_friction / (kt * shrmag)
             fs1 *= ratio
             fs2 *= ratio
             fs3 *= ratio

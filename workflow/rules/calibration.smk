@@ -14,6 +14,9 @@ rule calibrate:
         "logs/calibrate/{study}.log",
     benchmark:
         "results/benchmarks/calibrate/{study}.tsv"
+    # every run of a study waits for its calibration: start them first (without this, the
+    # size study's started 33 min into a default run, behind verification runs)
+    priority: 50
     conda:
         "../envs/damper.yaml"
     resources:

@@ -17,6 +17,8 @@ rule run_case:
         f"{RUN}/run.log",
     benchmark:
         "results/benchmarks/run_case/{study}/{case}/{engine}/seed{seed}.tsv"
+    # before the verification's short runs, which then fill the cores at the end
+    priority: 10
     # Cluster resources from the scene size (common.smk "Cluster resources"); reference
     # runs are grouped so that many short ones do not flood the scheduler.
     group:
