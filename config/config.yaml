@@ -18,7 +18,7 @@ seeds: [1, 2, 3]
 # Every engine runs every seed: an engine's agreement with the reference is judged on its
 # own seed spread (issue 12; on one seed YADE's 100-sphere case looked +21 % off with nothing
 # to say whether that was its seed). A slow engine may still run only the first N seeds,
-# e.g. `engine_seeds: {yade: 1}` (YADE costs about twice the reference's CPU time per run).
+# e.g. `engine_seeds: {yade: 1}` (a YADE run costs 8-30 times the reference's CPU time).
 engine_seeds: {}
 
 # Scene overrides applied to every case before the study's own (dotted keys).
