@@ -92,26 +92,21 @@ def tangential_history(s1, s2, s3, vt1, vt2, vt3, en1, en2, en3, kt, gammat, mu,
     fd3 = 0.0
     slip = 0.0
     # kt |shear| > mu |Fn|, compared squared: the square root only where the spring slips
-    if kt * kt * shrmag2 > ft_friction * ft_friction:
+    if kt * kt * shrmag2 > ft_friction * ft_friction:  # so |shear| > 0 here
         shrmag = math.sqrt(shrmag2)
-        if shrmag != 0.0:
-            ratio = ft_friction / (kt * shrmag)
-            fs1 *= ratio
-            fs2 *= ratio
-            fs3 *= ratio
-            s1 = -fs1 / kt
-            s2 = -fs2 / kt
-            s3 = -fs3 / kt
-            # Coulomb work: the capped force times the slip (the part of the displacement the
-            # spring did not take), kt (s_trial - s_new) . s_new; YADE's frictionDissipation
-            # is defined the same way.  (The spring also loses 1/2 kt |s_trial - s_new|^2
-            # more than this, an O(dt^2)-per-step artefact of the truncation; the energy
-            # tally books that under the history residual.)
-            slip = kt * shrmag2 * ratio * (1.0 - ratio)
-        else:
-            fs1 = 0.0
-            fs2 = 0.0
-            fs3 = 0.0
+        ratio = ft_friction / (kt * shrmag)
+        fs1 *= ratio
+        fs2 *= ratio
+        fs3 *= ratio
+        s1 = -fs1 / kt
+        s2 = -fs2 / kt
+        s3 = -fs3 / kt
+        # Coulomb work: the capped force times the slip (the part of the displacement the
+        # spring did not take), kt (s_trial - s_new) . s_new; YADE's frictionDissipation
+        # is defined the same way.  (The spring also loses 1/2 kt |s_trial - s_new|^2
+        # more than this, an O(dt^2)-per-step artefact of the truncation; the energy
+        # tally books that under the history residual.)
+        slip = kt * shrmag2 * ratio * (1.0 - ratio)
     else:
         fd1 = -gammat * vt1
         fd2 = -gammat * vt2

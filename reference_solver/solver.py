@@ -118,7 +118,7 @@ def simulate(p: Problem, progress=None) -> Result:
         pj=np.zeros(cap, dtype=np.int64),
         active=np.zeros(cap, dtype=np.int8),
         shear=np.zeros((nh, 3)),
-        load=np.zeros((cap, K.NLOAD)),
+        load=np.zeros((cap if p.threads > 1 else 1, K.NLOAD)),  # one thread adds into the spheres
         rec=np.zeros((cap, K.NREC)),
         const=np.zeros((cap, K.NCONST)),
         adj_start=np.zeros(n + 1, dtype=np.int64),

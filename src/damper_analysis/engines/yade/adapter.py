@@ -536,8 +536,7 @@ class YadeEngine(ProcessEngine):
     def parse(self, plan: RunPlan, outdir: Path, execution: Execution) -> Parsed:
         log = execution.log
         table = parse_output(Path(outdir) / RAW, log)
-        steps, run_seconds = run_timing(log)
-        samples = re.findall(r"^MIDSTEP samples (\d+)", log.read_text(errors="replace"), re.M)
+        steps, run_seconds, samples = run_timing(log)
         version = self.version()
         notes = (
             []
@@ -558,7 +557,7 @@ class YadeEngine(ProcessEngine):
                 "command": " ".join(self.command(plan)),
                 "run_seconds": run_seconds,
                 "us_per_step": 1e6 * run_seconds / steps,
-                "midstep_samples": int(samples[-1]) if samples else None,
+                "midstep_samples": samples,
             },
         )
 
@@ -634,9 +633,12 @@ def parse_output(path: Path, log: Path | None = None) -> pd.DataFrame:
     return table
 
 
-def run_timing(log: Path) -> tuple[int, float]:
-    """(steps, seconds) of the run from release, as the script reports them."""
-    found = re.findall(r"^TIMING steps (\d+) seconds (\S+)", log.read_text(errors="replace"), re.M)
+def run_timing(log: Path) -> tuple[int, float, int | None]:
+    """(steps, seconds) of the run from release and the mid-step samples taken, as the
+    script reports them."""
+    text = log.read_text(errors="replace")
+    found = re.findall(r"^TIMING steps (\d+) seconds (\S+)", text, re.M)
     if not found:
         raise EngineError("yade finished without its TIMING line (the script did not complete)", log)
-    return int(found[-1][0]), float(found[-1][1])
+    samples = re.findall(r"^MIDSTEP samples (\d+)", text, re.M)
+    return int(found[-1][0]), float(found[-1][1]), int(samples[-1]) if samples else None
