@@ -12,11 +12,11 @@ rule resolve_scene:
         SCENE,
     log:
         "logs/resolve_scene/{study}/{case}/seed{seed}.log",
-    localrule: True
     # cheap, and every engine's runs of the case wait for it: ahead of the runs (priority 10),
     # or Snakemake resolves some seeds last (a default run resolved ceramic seed 2 after
     # 61 min, so its 7-min YADE run started at the end)
     priority: 20
+    localrule: True
     conda:
         "../envs/damper.yaml"
     params:
