@@ -9,8 +9,11 @@ Rows (BENCHES, name -> callable(scene, workdir) -> (us per step, dt, steps)):
 - liggghts fixed mesh: the same deck with the mesh left in place (no fix move/mesh; the
   ghost still integrates its force), i.e. the cost of moving the mesh and its neighbour
   lists (results not physical: timing only);
-- reference: the in-house numba DEM (its own timing, compile excluded);
-- yade -j1 / -j2: bench/bench_yade.py `yade_us_per_step`, when YADE is installed.
+- reference: the in-house numba DEM (its own timing of the released run, compile excluded);
+- yade -j1 / -j2: bench/bench_yade.py `yade_us_per_step`, when YADE is installed. The timed
+  run is all release phase, where the mid-step samples of YADE's tallies (a Python pass
+  over the contacts every 3 steps, templates/yade/midstep.py.j2) cost most of a step:
+  ~420 us a step at 70 spheres, where YADE's own step costs ~30.
 Each row is run `--repeat` times and the fastest kept: the machine may be shared, and the
 fastest run is the least disturbed one. LIGGGHTS' figure is its 'Loop time' of the
 release run; the load average is printed so that a busy machine shows. Below the table:
@@ -56,8 +59,11 @@ def liggghts(static_mesh: bool = False, mpi: int = 1) -> Bench:
 
 
 def reference(scene: Scene, workdir: Path) -> Result:
+    """The released run's elapsed time per step, as LIGGGHTS' Loop time of its release run
+    (the solver's `us_per_step` also counts the settling, whose falling spheres are cheaper)."""
     meta = get_engine("reference").run(scene, workdir).meta
-    return float(meta["solver_info"]["us_per_step"]), meta["dt"], meta["steps"]
+    info = meta["solver_info"]
+    return 1e6 * float(info["run_seconds"]) / info["steps"], meta["dt"], meta["steps"]
 
 
 def yade(threads: int) -> Bench:

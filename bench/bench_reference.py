@@ -18,10 +18,13 @@ run; elapsed time per thread count, which grows on a busy machine), open contact
 particle, the process peak RSS; then the goals: us per particle-step at 7,000 (<= 0.06),
 the two-thread speed-up (>= 1.7, elapsed time), the cost exponent from the smallest to the
 largest size (<= 1.05).  The load average is printed: on a machine shared with other jobs
-the thread speed-up measures the sharing, not the kernels.
+the thread speed-up measures the sharing, not the kernels.  Each timing is the fastest of
+--repeat runs, the thread counts taken in turn in every round: on the 2-core KVM machine
+the same run's time varies by up to 1.5x from minute to minute (the host's other guests),
+so one run each would compare the host's moments, not the thread counts.
 
     .venv/bin/python bench/bench_reference.py [--sizes 70 700 7000 10000] [--steps 1000]
-                                              [--settle 0.003] [--threads 1 2]
+                                              [--settle 0.003] [--threads 1 2] [--repeat 5]
 """
 
 from __future__ import annotations
@@ -77,7 +80,23 @@ def timed(n: int, bed: dict, steps: int, dt: float, threads: int) -> dict:
         wall_us_step=1e6 * info["run_seconds"] / info["steps"],
         contacts=(info["contacts_pp"] + info["contacts_pw"]) / n,
         builds=info["neighbour_builds"],
+        layer=info["threading_layer"],
     )
+
+
+def fastest(n: int, bed: dict, steps: int, dt: float, threads: list[int], repeat: int) -> dict:
+    """{threads: timed(...)} with each time the fastest of `repeat` rounds, every round
+    running the thread counts in turn (so that a slow spell of the host hits them alike)."""
+    best: dict = {}
+    for _ in range(repeat):
+        for th in threads:
+            r = timed(n, bed, steps, dt, th)
+            if th not in best:
+                best[th] = r
+            else:
+                for key in ("cpu_us_step", "wall_us_step"):
+                    best[th][key] = min(best[th][key], r[key])
+    return best
 
 
 def main(argv=None):
@@ -90,6 +109,7 @@ def main(argv=None):
         "--thread-sizes", type=int, nargs="+", default=[7000], help="sizes also timed on the further thread counts"
     )
     ap.add_argument("--dt", type=float, default=2e-7)
+    ap.add_argument("--repeat", type=int, default=5, help="rounds; each time is the fastest round's")
     a = ap.parse_args(argv)
     for th in a.threads:  # compile (or load the cached kernels) untimed
         timed(10, settled_bed(10, 10 * a.dt, a.dt), 10, a.dt, th)
@@ -101,12 +121,15 @@ def main(argv=None):
     head += "".join(f" {f'wall us/step {th}t':>17}" for th in a.threads)
     print(head + f" {'peak RSS MB':>12}", flush=True)
     rows = []
+    all_runs = []
     for n in a.sizes:
         bed = settled_bed(n, a.settle, a.dt)
         # at least --steps x 7,000 / n steps, so that the driver's checks between chunks
         # (1 % of the steps each) stay a small part of the timed steps of a small bed
         steps = max(a.steps, a.steps * 7000 // n)
-        runs = {th: timed(n, bed, steps, a.dt, th) for th in a.threads if th == a.threads[0] or n in a.thread_sizes}
+        counts = [th for th in a.threads if th == a.threads[0] or n in a.thread_sizes]
+        runs = fastest(n, bed, steps, a.dt, counts, a.repeat)
+        all_runs.append(runs)
         one = runs[a.threads[0]]
         row = dict(
             n=n,
@@ -118,7 +141,13 @@ def main(argv=None):
         line = f"{n:>9} {row['us_step']:>9.1f} {row['us_step'] / n:>19.4f} {row['contacts']:>18.2f}"
         line += "".join(f" {row['wall'][th]:>17.1f}" for th in a.threads)
         print(line + f" {resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024:>12.0f}", flush=True)
-    print(f"(us columns: CPU time of the {a.threads[0]}-thread run; wall: elapsed time per thread count)")
+    print(
+        f"(us columns: CPU time of the {a.threads[0]}-thread run; wall: elapsed time per thread count; "
+        f"fastest of {a.repeat} rounds)"
+    )
+    layers = {r["layer"] for runs_n in all_runs for r in runs_n.values() if r["layer"]}
+    if layers:
+        print(f"numba threading layer of the threaded runs: {', '.join(sorted(layers))}")
     by_n = {r["n"]: r for r in rows}
     if 7000 in by_n:
         v = by_n[7000]["us_step"] / 7000

@@ -37,6 +37,8 @@ Sums over contacts (energies, tallies, counts) are taken in nblk fixed blocks of
 pair or sphere range, each summed in order, and the blocks are then added in block
 order: the result is bit-identical for any thread count (the serial kernel runs the
 very same blocks).  nblk = Tallies.blk rows, set by the driver from the number of spheres.
+The threaded loops take the blocks in a spread order (block_order) so that the threads share
+the dense bottom of a bed; a block's sums do not depend on when it is computed.
 
 Energy tallies.  The two half-kicks that force F_n gives change the kinetic energy by
 dt/2 F_n . (v_{n-1/2} + v_n)/2 + dt/2 F_n . (v_n + v_{n+1/2})/2 = dt F_n . v_n + O(dt^3),
@@ -221,13 +223,27 @@ class Walls(NamedTuple):
 
 class Tallies(NamedTuple):
     """acc: integrated energies [NACC]; st: instantaneous state [NST]; plast/pnow: the
-    sampled powers of the last and this step; blk: the per-block sums."""
+    sampled powers of the last and this step; blk: the per-block sums; order: the blocks
+    in the order the threaded loops take them (block_order)."""
 
     acc: np.ndarray
     st: np.ndarray
     plast: np.ndarray
     pnow: np.ndarray
     blk: np.ndarray
+    order: np.ndarray
+
+
+def block_order(nblk: int) -> np.ndarray:
+    """0 .. nblk-1 in bit-reversed order (0, 32, 16, 48, ... for 64 blocks, those >= nblk
+    left out). numba hands each thread one run of consecutive loop indices; in this order
+    every such run holds blocks spread evenly over the spheres. In block order one thread
+    would take the dense bottom of a settled bed, whose spheres come first: at 7,000 spheres
+    the first half of the pair list holds 63 % of the touching pairs and every floor
+    contact. The order changes no sum (see "Determinism"); the serial build keeps 0 .. nblk-1."""
+    bits = max(1, (nblk - 1).bit_length())
+    rev = [int(format(q, f"0{bits}b")[::-1], 2) for q in range(1 << bits)]
+    return np.array([b for b in rev if b < nblk], dtype=np.int64)
 
 
 # --- disk cache.  numba keys the cache of a closure on its bytecode and a pickle of its
@@ -726,7 +742,8 @@ def make_stepper(
                 put(force, i, 0, (0.0, 0.0, -mass[i] * prm.gravity) if GRAVITY else ZERO3)
                 put(torque, i, 0, ZERO3)
         # ---- sphere-sphere: each pair into its own record (threaded) or into its spheres
-        for b in prange(nblk):
+        for q in prange(nblk):
+            b = tallies.order[q] if PARALLEL else q
             lo, hi = block(b, npair, nblk)
             # the block's sums in locals, stored once at the end of the block: the same
             # additions in the same order as into blk (the same bits), and no thread writes
@@ -804,7 +821,8 @@ def make_stepper(
         wact = walls.active
         wshear = walls.shear
         wrec = walls.rec
-        for b in prange(nblk):
+        for q in prange(nblk):
+            b = tallies.order[q] if PARALLEL else q
             lo, hi = block(b, n, nblk)
             # the block's sums in locals, as in the pair pass (the same bits as into blk)
             e_sum = blk[b, K_EN]
@@ -985,7 +1003,8 @@ def make_stepper(
         pj = nb.pj
         active = nb.active
         rec = nb.rec
-        for b in prange(nblk):
+        for q in prange(nblk):
+            b = tallies.order[q] if PARALLEL else q
             p_nd = 0.0
             p_td = 0.0
             p_ts = 0.0
@@ -1064,7 +1083,8 @@ def make_stepper(
         trigger = (0.5 * prm.skin) ** 2
         for _ in range(nsteps):
             # ---- first half-kick and drift; how far each sphere went since the list was built
-            for b in prange(nblk):
+            for q in prange(nblk):
+                b = tallies.order[q] if PARALLEL else q
                 lo, hi = block(b, n, nblk)
                 far = 0.0
                 for i in range(lo, hi):

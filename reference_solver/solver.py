@@ -18,6 +18,13 @@ MAX_INITIAL_OVERLAP = 0.05  # delta / r allowed at the start
 # sets only the cost (more candidate pairs against fewer rebuilds), not the result: the
 # list holds every pair that can touch before the next rebuild.
 SKIN_FRACTION = 0.1
+# numba's threading layer for the threaded build: OpenMP before TBB. A threaded step is four
+# parallel regions (drift, pair pass, sphere pass, powers), and on the 2-core KVM machine a
+# region costs ~4 us with OpenMP's spinning workers but ~150 us with TBB's, which sleep
+# between regions (70 spheres, two threads: 25 against 650 us a step; 7,000 spheres: TBB
+# left two threads 1.2x one, OpenMP 1.6-1.7x). Read when the first threaded kernel starts;
+# NUMBA_THREADING_LAYER, if set, still wins.
+numba.config.THREADING_LAYER_PRIORITY = ["omp", "tbb", "workqueue"]
 
 
 class InstabilityError(RuntimeError):
@@ -142,12 +149,14 @@ def simulate(p: Problem, progress=None) -> Result:
         active=np.zeros((n, 6), dtype=np.int8),
         rec=np.zeros((6 * n, K.NREC)),  # row 6 i + w
     )
+    nblk = min(K.NBLK, max(1, n // 32))  # blocks of >= 32 spheres
     tallies = K.Tallies(
         acc=np.zeros(K.NACC),
         st=np.zeros(K.NST),
         plast=np.zeros(K.NCAT + 2),
         pnow=np.zeros(K.NCAT + 2),
-        blk=np.zeros((min(K.NBLK, max(1, n // 32)), K.NBS)),  # blocks of >= 32 spheres
+        blk=np.zeros((nblk, K.NBS)),
+        order=K.block_order(nblk),
     )
     acc, st = tallies.acc, tallies.st
     box = np.zeros(K.NBOX)
@@ -389,6 +398,7 @@ def simulate(p: Problem, progress=None) -> Result:
         "history_capacity": maxc if friction else 0,
         "neighbour_builds": int(nb.meta[1]),  # Verlet-list builds, settling included
         "threads": threads,
+        "threading_layer": numba.threading_layer() if threads > 1 else None,  # see THREADING_LAYER_PRIORITY
         "run_seconds": t_end - t_r0,  # wall clock of the released run
         "run_cpu_seconds": c_end - c_r0,  # its CPU time (robust to a busy machine)
         "contacts_pp": int(st[K.S_NCONT_PP]),  # open contacts at the last step

@@ -245,6 +245,9 @@ def test_two_threads_give_the_bits_of_one():
     one = simulate(baseline_free_decay(70, threads=1, **kw))
     two = simulate(baseline_free_decay(70, threads=2, **kw))
     assert two.info["threads"] == 2 and one.info["neighbour_builds"] >= 2
+    # OpenMP, not TBB: a TBB region costs ~150 us here (reference_solver.solver); libgomp
+    # comes with the engines' packages
+    assert two.info["threading_layer"] == "omp"
     assert one.info["contacts_pp"] > 0
     for k in one.columns:
         np.testing.assert_array_equal(one.columns[k], two.columns[k], err_msg=k)
