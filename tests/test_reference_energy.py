@@ -255,6 +255,19 @@ def test_two_threads_give_the_bits_of_one():
         np.testing.assert_array_equal(one.particles[k], two.particles[k], err_msg=k)
 
 
+def test_each_thread_s_share_of_blocks_is_spread_over_the_bed():
+    """numba gives each of T threads a run of nblk / T consecutive loop indices; in
+    block_order each run must take exactly one block of every T consecutive blocks, so
+    that no thread gets the dense bottom of a bed alone (block order itself fails this)."""
+    for nblk in (1, 2, 3, 21, 64):
+        assert sorted(K.block_order(nblk).tolist()) == list(range(nblk))
+    order = K.block_order(64).tolist()
+    for t in (2, 4, 8):
+        share = 64 // t
+        for s in range(t):
+            assert sorted(b // t for b in order[s * share : (s + 1) * share]) == list(range(share))
+
+
 @pytest.mark.parametrize("threads", [0, 1.5, True, 10**6])
 def test_thread_count_outside_the_machine_is_refused(threads):
     with pytest.raises(ValueError, match=r"threads=.*: must be an integer in \[1, "):
