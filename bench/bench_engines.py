@@ -14,8 +14,8 @@ Rows (BENCHES, name -> callable(scene, workdir) -> (us per step, dt, steps)):
   run is all release phase, where the mid-step samples of YADE's tallies (a Python pass
   over the contacts every 3 steps, templates/yade/midstep.py.j2) cost most of a step:
   ~420 us a step at 70 spheres, where YADE's own step costs ~30.
-Each row is run `--repeat` times and the fastest kept: the machine may be shared, and the
-fastest run is the least disturbed one. LIGGGHTS' figure is its 'Loop time' of the
+Each row is run `--repeat` times, the rows in turn, and the fastest kept: the machine may be
+shared, and the fastest run is the least disturbed one. LIGGGHTS' figure is its 'Loop time' of the
 release run; the load average is printed so that a busy machine shows. Below the table:
 each engine's cost relative to the reference, and the goal of issue 13 (the reference at
 least 3x faster per step than LIGGGHTS' coupled deck).
@@ -91,14 +91,17 @@ def benches(mpi: int | None = None) -> dict[str, Bench]:
     return out
 
 
-def measure(bench: Bench, scene: Scene, repeat: int) -> Result:
-    """The fastest of `repeat` runs (each in a fresh directory)."""
-    best = None
+def measure(rows: dict[str, Bench], scene: Scene, repeat: int) -> dict[str, Result]:
+    """The fastest of `repeat` runs of each row (each in a fresh directory), the rows taken
+    in turn in every round: the host's slow spells (the same run varies by up to 1.5x from
+    minute to minute on the 2-core KVM machine) then hit every row alike."""
+    best: dict[str, Result] = {}
     for _ in range(repeat):
-        with tempfile.TemporaryDirectory(prefix="bench_engines_") as tmp:
-            result = bench(scene, Path(tmp))
-        if best is None or result[0] < best[0]:
-            best = result
+        for name, bench in rows.items():
+            with tempfile.TemporaryDirectory(prefix="bench_engines_") as tmp:
+                result = bench(scene, Path(tmp))
+            if name not in best or result[0] < best[name][0]:
+                best[name] = result
     return best
 
 
@@ -120,8 +123,7 @@ def main(argv: list[str] | None = None) -> int:
     )
     print(f"{'engine':28s} {'dt (s)':>10s} {'steps':>8s} {'us/step':>9s}")
     measured: dict[str, float] = {}
-    for name, bench in rows.items():
-        us, dt, steps = measure(bench, scene, args.repeat)
+    for name, (us, dt, steps) in measure(rows, scene, args.repeat).items():
         measured[name] = us
         print(f"{name:28s} {dt:10.3e} {steps:8d} {us:9.1f}", flush=True)
     if "reference" in measured:
