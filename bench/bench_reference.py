@@ -24,7 +24,7 @@ the same run's time varies by up to 1.5x from minute to minute (the host's other
 so one run each would compare the host's moments, not the thread counts.
 
     .venv/bin/python bench/bench_reference.py [--sizes 70 700 7000 10000] [--steps 1000]
-                                              [--settle 0.003] [--threads 1 2] [--repeat 5]
+                                              [--settle 0.003] [--threads 1 2] [--repeat 8]
 """
 
 from __future__ import annotations
@@ -109,7 +109,7 @@ def main(argv=None):
         "--thread-sizes", type=int, nargs="+", default=[7000], help="sizes also timed on the further thread counts"
     )
     ap.add_argument("--dt", type=float, default=2e-7)
-    ap.add_argument("--repeat", type=int, default=5, help="rounds; each time is the fastest round's")
+    ap.add_argument("--repeat", type=int, default=8, help="rounds; each time is the fastest round's")
     a = ap.parse_args(argv)
     for th in a.threads:  # compile (or load the cached kernels) untimed
         timed(10, settled_bed(10, 10 * a.dt, a.dt), 10, a.dt, th)
