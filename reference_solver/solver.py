@@ -22,7 +22,7 @@ SKIN_FRACTION = 0.1
 # parallel regions (drift, pair pass, sphere pass, powers), and on the 2-core KVM machine a
 # region costs ~4 us with OpenMP's spinning workers but ~150 us with TBB's, which sleep
 # between regions (70 spheres, two threads: 25 against 650 us a step; 7,000 spheres: TBB
-# left two threads 1.2x one, OpenMP 1.6-1.7x). Read when the first threaded kernel starts;
+# left two threads 1.13-1.25x one, OpenMP 1.5-1.77x). Read when the first threaded kernel starts;
 # NUMBA_THREADING_LAYER, if set, still wins.
 numba.config.THREADING_LAYER_PRIORITY = ["omp", "tbb", "workqueue"]
 

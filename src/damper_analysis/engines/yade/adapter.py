@@ -536,7 +536,7 @@ class YadeEngine(ProcessEngine):
     def parse(self, plan: RunPlan, outdir: Path, execution: Execution) -> Parsed:
         log = execution.log
         table = parse_output(Path(outdir) / RAW, log)
-        steps, run_seconds, samples = run_timing(log)
+        steps, run_seconds, samples = run_report(log)
         version = self.version()
         notes = (
             []
@@ -633,9 +633,9 @@ def parse_output(path: Path, log: Path | None = None) -> pd.DataFrame:
     return table
 
 
-def run_timing(log: Path) -> tuple[int, float, int | None]:
-    """(steps, seconds) of the run from release and the mid-step samples taken, as the
-    script reports them."""
+def run_report(log: Path) -> tuple[int, float, int | None]:
+    """(steps, seconds, mid-step samples) of the run from release, as the script's log
+    reports them (samples None: a log without its MIDSTEP line)."""
     text = log.read_text(errors="replace")
     found = re.findall(r"^TIMING steps (\d+) seconds (\S+)", text, re.M)
     if not found:
