@@ -23,8 +23,21 @@ the thread speed-up measures the sharing, not the kernels.  Each timing is the f
 the same run's time varies by up to 1.5x from minute to minute (the host's other guests),
 so one run each would compare the host's moments, not the thread counts.
 
+LIGGGHTS on the same bed (--liggghts, on by default): for each size the settled bed's
+positions become an explicit-positions scene (baseline.yaml's steel 45Mn2, the same box, dt),
+run through the package's LIGGGHTS deck (damper_analysis.engines.liggghts; one process, the
+box held for --liggghts-settle s, then --steps steps after release, all of them timed by
+LIGGGHTS' own Loop time, which includes the deck's energy computes as the reference's time
+includes its tallies). A scene's explicit positions must not overlap, so the bed is first
+spread by 3e-5 of its height about the floor (gaps up to ~0.1 um, closed again by gravity
+within ~0.2 ms, well inside the held 0.5 ms); LIGGGHTS' open contacts per sphere at the end
+are printed beside the reference's, so that a different bed would show.  The goal of 0.06
+us per particle-step was read from LIGGGHTS runs of spheres falling into a box (issue 13),
+not from this bed: the row says what LIGGGHTS costs on the bed the goal is judged on.
+
     .venv/bin/python bench/bench_reference.py [--sizes 70 700 7000 10000] [--steps 1000]
                                               [--settle 0.003] [--threads 1 2] [--repeat 8]
+                                              [--no-liggghts] [--liggghts-settle 0.0005]
 """
 
 from __future__ import annotations
@@ -33,12 +46,17 @@ import argparse
 import math
 import os
 import resource
+import shutil
 import sys
+import tempfile
+from functools import partial
 from pathlib import Path
+
+import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from reference_solver import simulate
+from reference_solver import kernels, simulate
 from reference_solver.scenes import baseline_free_decay
 
 GOAL_US_PER_PARTICLE_STEP = 0.06  # at 7,000 spheres, one thread
@@ -84,18 +102,133 @@ def timed(n: int, bed: dict, steps: int, dt: float, threads: int) -> dict:
     )
 
 
-def fastest(n: int, bed: dict, steps: int, dt: float, threads: list[int], repeat: int) -> dict:
-    """{threads: timed(...)} with each time the fastest of `repeat` rounds, every round
-    running the thread counts in turn (so that a slow spell of the host hits them alike)."""
+def liggghts_scene(n: int, bed: dict, steps: int, dt: float, settle: float):
+    """The bed as an explicit-positions scene for the package's LIGGGHTS deck: the box and
+    spheres of baseline_free_decay(n), dt fixed, the box held for `settle` s, then `steps`
+    steps of free decay. The positions are spread by 3e-5 about the floor (a scene's
+    explicit positions must not overlap; the settled bed overlaps by ~1e-8 m)."""
+    from damper_analysis.model.packaged import config_path
+    from damper_analysis.model.scene import load_scene
+
+    p = baseline_free_decay(n, dt=dt)
+    r = float(p.radius[0])
+    size = np.array(p.box_size)
+    centre = np.array([p.box_x0, 0.0, 0.0])
+    lo = centre + np.array([-size[0] / 2, -size[1] / 2, 0.0]) + r
+    hi = centre + np.array([size[0] / 2, size[1] / 2, size[2]]) - r
+    pos = np.clip(centre + (bed["pos"] - centre) * (1.0 + 3e-5), lo + 1e-9, hi - 1e-9)
+    override = {
+        "container": {"inner_size": size.tolist(), "mass": p.box_mass, "stiffness": p.box_stiffness},
+        "particles": {"count": None, "positions": pos.tolist()},
+        "numerics": {
+            "timestep": dt,
+            "timestep_fraction": None,
+            "settling_time": settle,
+            "duration": steps * dt,
+            "output_interval": steps * dt / 4,
+        },
+    }
+    return load_scene(config_path("scenes", "baseline.yaml"), override)
+
+
+def liggghts_timed(n: int, bed: dict, steps: int, dt: float, settle: float) -> dict:
+    """LIGGGHTS' Loop time per step of the run after release on the bed, and its open
+    contacts per sphere at the end (the entries of the last step in its contact dumps)."""
+    from damper_analysis.engines.liggghts.adapter import LiggghtsEngine
+    from damper_analysis.engines.liggghts.deck import CONTACTS_LAST
+
+    with tempfile.TemporaryDirectory(prefix="bench_reference_liggghts_") as tmp:
+        meta = LiggghtsEngine().run(liggghts_scene(n, bed, steps, dt, settle), Path(tmp)).meta
+        contacts = 0
+        for every, last in CONTACTS_LAST.items():  # the last-step file exists when off the row grid
+            f = Path(tmp) / last if (Path(tmp) / last).exists() else Path(tmp) / every
+            lines = f.read_text().splitlines()
+            at = len(lines) - 1 - lines[::-1].index("ITEM: NUMBER OF ENTRIES")
+            contacts += int(lines[at + 1])
+    return dict(us_step=float(meta["us_per_step"]), contacts=contacts / n)
+
+
+def step_parts(n: int, bed: dict, dt: float, calls: int, repeat: int) -> dict:
+    """Where one serial step's time goes, in us: the whole step, the force pass (its pair
+    pass, and the rest: walls, gather, kick), the power samples of the tallies, and what is
+    left (drift, box, block sums). The kernels and structures are caught from the solver's
+    own run (make_stepper wrapped for its length), CPU time as the table's first column. The step is timed as `calls` steps in
+    one call; each part is called `calls` times from Python, less the cost of a call that
+    does nothing (run_steps of 0 steps: numba unboxing the structures, ~20-100 us, more
+    than a small bed's step). Fastest of `repeat` rounds. The force pass is called without
+    the kick (dth = 0) so that the bed stays as it is; the pairs are left out by setting
+    the list's length to 0 for the call."""
+    import time
+
+    caught: dict = {}
+    make = kernels.make_stepper
+
+    def catching(*flags, **kw):
+        kern = make(*flags, **kw)
+
+        def run_steps(nsteps, *state):
+            caught["kern"], caught["state"] = kern, state
+            return kern.run_steps(nsteps, *state)
+
+        return kern._replace(run_steps=run_steps)
+
+    kernels.make_stepper = catching
+    try:
+        timed(n, bed, 10, dt, 1)
+    finally:
+        kernels.make_stepper = make
+    kern = caught["kern"]
+    hold, bodies, nb, walls, prm, box, tallies = caught["state"]
+    npair = int(nb.meta[0])
+
+    def no_pairs():
+        nb.meta[0] = 0
+        kern.forces(dt, 0.0, hold, bodies, nb, walls, prm, box, tallies)
+        nb.meta[0] = npair
+
+    calls_of = {
+        "call": lambda: kern.run_steps(0, hold, bodies, nb, walls, prm, box, tallies),
+        "forces": lambda: kern.forces(dt, 0.0, hold, bodies, nb, walls, prm, box, tallies),
+        "forces without pairs": no_pairs,
+        "powers": lambda: kern.sample_powers(hold, bodies, nb, prm, box, tallies, tallies.pnow),
+    }
+    for call in calls_of.values():  # compile the parts' own entry points untimed
+        call()
+    best = dict.fromkeys(calls_of, math.inf)
+    best["step"] = math.inf
+    for _ in range(repeat):
+        t0 = time.process_time()
+        kern.run_steps(calls, hold, bodies, nb, walls, prm, box, tallies)
+        best["step"] = min(best["step"], 1e6 * (time.process_time() - t0) / calls)
+        for name, call in calls_of.items():
+            t0 = time.process_time()
+            for _ in range(calls):
+                call()
+            best[name] = min(best[name], 1e6 * (time.process_time() - t0) / calls)
+    for name in ("forces", "forces without pairs", "powers"):
+        best[name] -= best["call"]
+    return dict(
+        best,
+        pairs=npair,
+        touching=int(np.count_nonzero(nb.active[:npair])),
+        builds=int(nb.meta[1]),
+    )
+
+
+def fastest(runs: dict, repeat: int) -> dict:
+    """{name: result of runs[name]()} with each timing (the keys ending in "us_step") the
+    fastest of `repeat` rounds, every round running the rows in turn (so that a slow spell
+    of the host hits them alike)."""
     best: dict = {}
     for _ in range(repeat):
-        for th in threads:
-            r = timed(n, bed, steps, dt, th)
-            if th not in best:
-                best[th] = r
+        for name, run in runs.items():
+            r = run()
+            if name not in best:
+                best[name] = r
             else:
-                for key in ("cpu_us_step", "wall_us_step"):
-                    best[th][key] = min(best[th][key], r[key])
+                for key in r:
+                    if key.endswith("us_step"):
+                        best[name][key] = min(best[name][key], r[key])
     return best
 
 
@@ -110,6 +243,19 @@ def main(argv=None):
     )
     ap.add_argument("--dt", type=float, default=2e-7)
     ap.add_argument("--repeat", type=int, default=8, help="rounds; each time is the fastest round's")
+    ap.add_argument(
+        "--liggghts",
+        action=argparse.BooleanOptionalAction,
+        default=bool(shutil.which("liggghts")),
+        help="also time LIGGGHTS on each bed (default: when liggghts is installed)",
+    )
+    ap.add_argument("--liggghts-settle", type=float, default=0.0005, help="LIGGGHTS' held settling on the bed (s)")
+    ap.add_argument(
+        "--parts",
+        action=argparse.BooleanOptionalAction,
+        default=True,
+        help="print where a serial step's time goes at the --thread-sizes",
+    )
     a = ap.parse_args(argv)
     for th in a.threads:  # compile (or load the cached kernels) untimed
         timed(10, settled_bed(10, 10 * a.dt, a.dt), 10, a.dt, th)
@@ -119,6 +265,8 @@ def main(argv=None):
     )
     head = f"{'particles':>9} {'us/step':>9} {'us/(particle step)':>19} {'contacts/particle':>18}"
     head += "".join(f" {f'wall us/step {th}t':>17}" for th in a.threads)
+    if a.liggghts:
+        head += f" {'LIGGGHTS us/(particle step)':>27} {'its contacts/particle':>21} {'LIGGGHTS/reference':>18}"
     print(head + f" {'peak RSS MB':>12}", flush=True)
     rows = []
     all_runs = []
@@ -128,7 +276,11 @@ def main(argv=None):
         # (1 % of the steps each) stay a small part of the timed steps of a small bed
         steps = max(a.steps, a.steps * 7000 // n)
         counts = [th for th in a.threads if th == a.threads[0] or n in a.thread_sizes]
-        runs = fastest(n, bed, steps, a.dt, counts, a.repeat)
+        jobs = {th: partial(timed, n, bed, steps, a.dt, th) for th in counts}
+        if a.liggghts:
+            jobs["liggghts"] = partial(liggghts_timed, n, bed, steps, a.dt, a.liggghts_settle)
+        runs = fastest(jobs, a.repeat)
+        lig = runs.pop("liggghts", None)
         all_runs.append(runs)
         one = runs[a.threads[0]]
         row = dict(
@@ -136,15 +288,36 @@ def main(argv=None):
             us_step=one["cpu_us_step"],
             contacts=one["contacts"],
             wall={t: runs[t]["wall_us_step"] if t in runs else math.nan for t in a.threads},
+            liggghts=lig,
         )
         rows.append(row)
         line = f"{n:>9} {row['us_step']:>9.1f} {row['us_step'] / n:>19.4f} {row['contacts']:>18.2f}"
         line += "".join(f" {row['wall'][th]:>17.1f}" for th in a.threads)
+        if lig:
+            line += f" {lig['us_step'] / n:>27.4f} {lig['contacts']:>21.2f} {lig['us_step'] / row['us_step']:>17.2f}x"
         print(line + f" {resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024:>12.0f}", flush=True)
     print(
         f"(us columns: CPU time of the {a.threads[0]}-thread run; wall: elapsed time per thread count; "
-        f"fastest of {a.repeat} rounds)"
+        f"fastest of {a.repeat} rounds" + ("; LIGGGHTS: its Loop time, one process)" if a.liggghts else ")")
     )
+    if a.parts:
+        print("where one serial step's time goes (us; fastest of the rounds, 100 calls each, less a call's cost):")
+        for n in a.thread_sizes:
+            if n not in a.sizes:
+                continue
+            q = step_parts(n, settled_bed(n, a.settle, a.dt), a.dt, 100, a.repeat)
+            pair = q["forces"] - q["forces without pairs"]
+            rest = q["step"] - q["forces"] - q["powers"]
+            print(
+                f"  {n} spheres: step {q['step']:.0f} = pair pass {pair:.0f} ({q['touching']} touching of "
+                f"{q['pairs']} listed pairs: {1e3 * pair / q['touching']:.0f} ns per touching pair) "
+                f"+ walls, gather and kick {q['forces without pairs']:.0f} + power samples {q['powers']:.0f} "
+                f"+ drift and the rest {rest:.0f}"
+            )
+            print(
+                f"  without any pair pass: {(q['step'] - pair) / n:.4f} us per particle-step "
+                f"(goal <= {GOAL_US_PER_PARTICLE_STEP} with the pairs)"
+            )
     layers = {r["layer"] for runs_n in all_runs for r in runs_n.values() if r["layer"]}
     if layers:
         print(f"numba threading layer of the threaded runs: {', '.join(sorted(layers))}")
@@ -152,6 +325,12 @@ def main(argv=None):
     if 7000 in by_n:
         v = by_n[7000]["us_step"] / 7000
         print(f"goal: 7,000 spheres, one thread: {v:.4f} us per particle-step (goal <= {GOAL_US_PER_PARTICLE_STEP})")
+        lig7 = by_n[7000]["liggghts"]
+        if lig7:
+            print(
+                f"      LIGGGHTS on the same bed: {lig7['us_step'] / 7000:.4f} us per particle-step, "
+                f"{lig7['us_step'] / by_n[7000]['us_step']:.2f}x the reference's time"
+            )
     if 1 in a.threads and 2 in a.threads:
         for r in rows:
             if r["n"] not in a.thread_sizes:
@@ -162,6 +341,9 @@ def main(argv=None):
         lo, hi = rows[0], rows[-1]
         k = math.log(hi["us_step"] / lo["us_step"]) / math.log(hi["n"] / lo["n"])
         print(f"goal: cost exponent from {lo['n']} to {hi['n']} spheres: {k:.3f} (goal <= {GOAL_EXPONENT})")
+        if lo["liggghts"] and hi["liggghts"]:
+            kl = math.log(hi["liggghts"]["us_step"] / lo["liggghts"]["us_step"]) / math.log(hi["n"] / lo["n"])
+            print(f"      LIGGGHTS' on the same beds: {kl:.3f}")
     print(f"load average {os.getloadavg()[0]:.2f} at the end", flush=True)
     return rows
 
