@@ -12,7 +12,15 @@ run). Prints, side by side in one table:
   average), and the load average now (on a shared machine the wall-clock measures the
   sharing too).
 
+With --before DIR (the working directory of an earlier run, e.g. a clone of an older
+commit), every table gets that run's figures beside this one's (columns `before`,
+`after`), and the elapsed times and per-engine CPU minutes are printed for both.
+
+The log read is the newest one under .snakemake/log/ in which jobs finished (the
+`--report` call that scripts/main.sh makes after the run writes a newer log without jobs).
+
     .venv/bin/python bench/pipeline_time.py [--directory .] [--log LOG] [--benchmarks results/benchmarks]
+                                            [--before DIR]
 """
 
 from __future__ import annotations
@@ -59,63 +67,100 @@ def job_times(log: Path) -> tuple[pd.DataFrame, float]:
 
 def benchmark_table(root: Path) -> pd.DataFrame:
     """One row per benchmark file: rule (the first folder), engine (the folder that names
-    one, if any), study (the second folder for run_case), cpu and wall seconds."""
+    one, if any; the calibrations are the reference's), study (the second folder for
+    run_case), cpu and wall seconds."""
     engines = {"reference", "liggghts", "yade"}
     rows = []
     for f in sorted(root.rglob("*.tsv")):
         parts = f.relative_to(root).parts
         b = pd.read_csv(f, sep="\t").iloc[-1]
-        engine = next((p for p in (*parts, f.stem) if p in engines), "-")  # a folder or the file
+        # a folder or the file names the engine; the calibrations run the reference
+        engine = next((p for p in (*parts, f.stem) if p in engines), "reference" if parts[0] == "calibrate" else "-")
         study = parts[1] if parts[0] == "run_case" and len(parts) > 2 else "-"
         rows.append({"rule": parts[0], "study": study, "engine": engine, "cpu": b["cpu_time"], "wall": b["s"]})
     return pd.DataFrame(rows, columns=["rule", "study", "engine", "cpu", "wall"])
 
 
 def newest_log(directory: Path) -> Path:
+    """The newest Snakemake log of `directory` in which jobs finished."""
     logs = sorted((directory / ".snakemake" / "log").glob("*.snakemake.log"))
-    if not logs:
-        raise SystemExit(f"no Snakemake log under {directory / '.snakemake' / 'log'}")
-    return logs[-1]
+    with_jobs = [f for f in logs if "Finished jobid" in f.read_text(errors="replace")]
+    if not with_jobs:
+        raise SystemExit(f"no Snakemake log with finished jobs under {directory / '.snakemake' / 'log'}")
+    return with_jobs[-1]
+
+
+def run_tables(log: Path, benchmarks: Path) -> dict:
+    """One run's figures: per_rule (jobs, job_seconds, share), engine_runs (per rule, study
+    and engine: runs, cpu_s, wall_s, cpu_share), per_engine (CPU min), elapsed and job
+    seconds."""
+    jobs, elapsed = job_times(log)
+    total = jobs["seconds"].sum()
+    per_rule = jobs.groupby("rule")["seconds"].agg(jobs="count", job_seconds="sum")
+    per_rule["share"] = per_rule["job_seconds"] / total
+    bench = benchmark_table(benchmarks)
+    split = defaultdict(list)
+    for key, g in bench.groupby(["rule", "study", "engine"]):
+        for name, value in zip(("rule", "study", "engine"), key, strict=True):
+            split[name].append(value)
+        split["runs"].append(len(g))
+        split["cpu_s"].append(g["cpu"].sum())
+        split["wall_s"].append(g["wall"].sum())
+    engine_runs = pd.DataFrame(split, columns=["rule", "study", "engine", "runs", "cpu_s", "wall_s"])
+    engine_runs = engine_runs.set_index(["rule", "study", "engine"])
+    engine_runs["cpu_share"] = engine_runs["cpu_s"] / engine_runs["cpu_s"].sum()
+    per_engine = bench.groupby("engine")["cpu"].sum() / 60.0
+    return dict(
+        log=log, per_rule=per_rule, engine_runs=engine_runs, per_engine=per_engine, elapsed=elapsed, job_seconds=total
+    )
+
+
+def side_by_side(after: pd.DataFrame, before: pd.DataFrame | None) -> pd.DataFrame:
+    """`after` alone, or each column as (before, after) pairs."""
+    if before is None:
+        return after
+    both = pd.concat({"before": before, "after": after}, axis=1)
+    return both.swaplevel(axis=1)[list(after.columns)].reindex(
+        columns=pd.MultiIndex.from_product([after.columns, ["before", "after"]])
+    )
 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--directory", type=Path, default=Path("."))
-    ap.add_argument("--log", type=Path, default=None, help="a Snakemake log (default: the newest)")
+    ap.add_argument("--log", type=Path, default=None, help="a Snakemake log (default: the newest with jobs)")
     ap.add_argument("--benchmarks", type=Path, default=None, help="default: DIRECTORY/results/benchmarks")
+    ap.add_argument("--before", type=Path, default=None, help="an earlier run's directory, shown beside this one")
     args = ap.parse_args()
-    log = args.log or newest_log(args.directory)
-    jobs, elapsed = job_times(log)
-    print(f"log: {log}")
-    total = jobs["seconds"].sum()
-    per_rule = (
-        jobs.groupby("rule")["seconds"].agg(jobs="count", job_seconds="sum").sort_values("job_seconds", ascending=False)
+    now = run_tables(
+        args.log or newest_log(args.directory), args.benchmarks or args.directory / "results" / "benchmarks"
     )
-    per_rule["share"] = per_rule["job_seconds"] / total
+    old = run_tables(newest_log(args.before), args.before / "results" / "benchmarks") if args.before else None
+    print(f"log: {now['log']}" + (f"\nbefore: {old['log']}" if old else ""))
+    fmt = {"float_format": lambda v: f"{v:.3g}"}
+    per_rule = side_by_side(now["per_rule"], old["per_rule"] if old else None)
+    per_rule = per_rule.sort_values(per_rule.columns[3 if old else 1], ascending=False)
     print("\nper rule (job-seconds from the log's start and finish stamps)")
-    print(per_rule.to_string(float_format=lambda v: f"{v:.3g}"))
-    bench = benchmark_table(args.benchmarks or args.directory / "results" / "benchmarks")
-    if not bench.empty:
-        split = defaultdict(list)
-        for key, g in bench.groupby(["rule", "study", "engine"]):
-            split["rule"].append(key[0])
-            split["study"].append(key[1])
-            split["engine"].append(key[2])
-            split["runs"].append(len(g))
-            split["cpu_s"].append(g["cpu"].sum())
-            split["wall_s"].append(g["wall"].sum())
-        table = pd.DataFrame(split).sort_values("cpu_s", ascending=False)
-        table["cpu_share"] = table["cpu_s"] / table["cpu_s"].sum()
+    print(per_rule.to_string(**fmt))
+    if not now["engine_runs"].empty:
+        runs = side_by_side(now["engine_runs"], old["engine_runs"] if old else None)
+        runs = runs.sort_values(runs.columns[3 if old else 1], ascending=False)
         print("\nengine runs (benchmark files: CPU and wall seconds)")
-        print(table.to_string(index=False, float_format=lambda v: f"{v:.3g}"))
-        by_engine = bench.groupby("engine")[["cpu", "wall"]].sum()
-        print("\nper engine, all rules: " + ", ".join(f"{e} {r.cpu / 60:.1f} CPU min" for e, r in by_engine.iterrows()))
+        print(runs.to_string(**fmt))
+        for label, r in (("before", old), ("after", now)) if old else (("", now),):
+            print(
+                f"\nper engine, all rules{' ' + label if label else ''}: "
+                + ", ".join(f"{e} {m:.1f} CPU min" for e, m in r["per_engine"].items())
+                + f"; total {r['per_engine'].sum():.1f}"
+            )
     load = os.getloadavg()
-    print(
-        f"\nelapsed {elapsed / 60:.1f} min; job-seconds {total / 60:.1f} min, "
-        f"{total / elapsed if elapsed else float('nan'):.2f} jobs busy on average; "
-        f"load average now {load[0]:.2f} {load[1]:.2f} {load[2]:.2f}"
-    )
+    for label, r in (("before", old), ("after", now)) if old else (("", now),):
+        print(
+            f"\n{label + ': ' if label else ''}elapsed {r['elapsed'] / 60:.1f} min; job-seconds "
+            f"{r['job_seconds'] / 60:.1f} min, {r['job_seconds'] / r['elapsed'] if r['elapsed'] else float('nan'):.2f} "
+            "jobs busy on average"
+        )
+    print(f"load average now {load[0]:.2f} {load[1]:.2f} {load[2]:.2f}")
 
 
 if __name__ == "__main__":
