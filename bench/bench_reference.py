@@ -29,15 +29,16 @@ run through the package's LIGGGHTS deck (damper_analysis.engines.liggghts; one p
 box held for --liggghts-settle s, then --steps steps after release, all of them timed by
 LIGGGHTS' own Loop time, which includes the deck's energy computes as the reference's time
 includes its tallies). A scene's explicit positions must not overlap, so the bed is first
-spread by 3e-5 of its height about the floor (gaps up to ~0.1 um, closed again by gravity
-within ~0.2 ms, well inside the held 0.5 ms); LIGGGHTS' open contacts per sphere at the end
-are printed beside the reference's, so that a different bed would show.  The goal of 0.06
+spread by 3e-5 about the floor (gaps of ~0.1 um a contact); held for 2 ms, LIGGGHTS' bed
+closes them again (7,000 spheres: 2.31 open contacts per sphere at the end, the reference's
+2.23; held for 0.5 ms, 1.60, and 7-10 % cheaper). The contacts per sphere are printed beside
+the reference's, so that a different bed shows.  The goal of 0.06
 us per particle-step was read from LIGGGHTS runs of spheres falling into a box (issue 13),
 not from this bed: the row says what LIGGGHTS costs on the bed the goal is judged on.
 
     .venv/bin/python bench/bench_reference.py [--sizes 70 700 7000 10000] [--steps 1000]
                                               [--settle 0.003] [--threads 1 2] [--repeat 8]
-                                              [--no-liggghts] [--liggghts-settle 0.0005]
+                                              [--no-liggghts] [--liggghts-settle 0.002]
 """
 
 from __future__ import annotations
@@ -249,7 +250,7 @@ def main(argv=None):
         default=bool(shutil.which("liggghts")),
         help="also time LIGGGHTS on each bed (default: when liggghts is installed)",
     )
-    ap.add_argument("--liggghts-settle", type=float, default=0.0005, help="LIGGGHTS' held settling on the bed (s)")
+    ap.add_argument("--liggghts-settle", type=float, default=0.002, help="LIGGGHTS' held settling on the bed (s)")
     ap.add_argument(
         "--parts",
         action=argparse.BooleanOptionalAction,
