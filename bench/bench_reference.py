@@ -38,7 +38,11 @@ not from this bed: the row says what LIGGGHTS costs on the bed the goal is judge
 
     .venv/bin/python bench/bench_reference.py [--sizes 70 700 7000 10000] [--steps 1000]
                                               [--settle 0.003] [--threads 1 2] [--repeat 8]
-                                              [--no-liggghts] [--liggghts-settle 0.002]
+                                              [--no-liggghts] [--liggghts-settle 0.002] [--no-parts]
+
+--parts (on by default): where one serial step's time goes at the --thread-sizes (step_parts):
+the pair pass, the walls, gather and kick, the power samples and the rest, and what a step
+would cost without any pair pass.
 """
 
 from __future__ import annotations
