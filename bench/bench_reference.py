@@ -31,7 +31,7 @@ LIGGGHTS' own Loop time, which includes the deck's energy computes as the refere
 includes its tallies). A scene's explicit positions must not overlap, so the bed is first
 spread by 3e-5 about the floor (gaps of ~0.1 um a contact); held for 2 ms, LIGGGHTS' bed
 closes them again (7,000 spheres: 2.31 open contacts per sphere at the end, the reference's
-2.23; held for 0.5 ms, 1.60, and 7-10 % cheaper). The contacts per sphere are printed beside
+2.23; held for 0.5 ms, 1.60, and 4-10 % cheaper than held 2-4 ms). The contacts per sphere are printed beside
 the reference's, so that a different bed shows.  The goal of 0.06
 us per particle-step was read from LIGGGHTS runs of spheres falling into a box (issue 13),
 not from this bed: the row says what LIGGGHTS costs on the bed the goal is judged on.
