@@ -141,15 +141,14 @@ def liggghts_timed(n: int, bed: dict, steps: int, dt: float, settle: float) -> d
     contacts per sphere at the end (the entries of the last step in its contact dumps)."""
     from damper_analysis.engines.liggghts.adapter import LiggghtsEngine
     from damper_analysis.engines.liggghts.deck import CONTACTS_LAST
+    from damper_analysis.engines.liggghts.reader import read_local_dump
 
     with tempfile.TemporaryDirectory(prefix="bench_reference_liggghts_") as tmp:
         meta = LiggghtsEngine().run(liggghts_scene(n, bed, steps, dt, settle), Path(tmp)).meta
         contacts = 0
-        for every, last in CONTACTS_LAST.items():  # the last-step file exists when off the row grid
-            f = Path(tmp) / last if (Path(tmp) / last).exists() else Path(tmp) / every
-            lines = f.read_text().splitlines()
-            at = len(lines) - 1 - lines[::-1].index("ITEM: NUMBER OF ENTRIES")
-            contacts += int(lines[at + 1])
+        for every, last in CONTACTS_LAST.items():  # the last step has its own file when off the row grid
+            dumps = {**read_local_dump(Path(tmp) / last), **read_local_dump(Path(tmp) / every)}
+            contacts += len(dumps[max(dumps)])
     return dict(us_step=float(meta["us_per_step"]), contacts=contacts / n)
 
 
@@ -212,12 +211,7 @@ def step_parts(n: int, bed: dict, dt: float, calls: int, repeat: int) -> dict:
             best[name] = min(best[name], 1e6 * (time.process_time() - t0) / calls)
     for name in ("forces", "forces without pairs", "powers"):
         best[name] -= best["call"]
-    return dict(
-        best,
-        pairs=npair,
-        touching=int(np.count_nonzero(nb.active[:npair])),
-        builds=int(nb.meta[1]),
-    )
+    return dict(best, pairs=npair, touching=int(np.count_nonzero(nb.active[:npair])))
 
 
 def fastest(runs: dict, repeat: int) -> dict:
@@ -275,8 +269,9 @@ def main(argv=None):
     print(head + f" {'peak RSS MB':>12}", flush=True)
     rows = []
     all_runs = []
+    beds = {}
     for n in a.sizes:
-        bed = settled_bed(n, a.settle, a.dt)
+        bed = beds[n] = settled_bed(n, a.settle, a.dt)
         # at least --steps x 7,000 / n steps, so that the driver's checks between chunks
         # (1 % of the steps each) stay a small part of the timed steps of a small bed
         steps = max(a.steps, a.steps * 7000 // n)
@@ -310,7 +305,7 @@ def main(argv=None):
         for n in a.thread_sizes:
             if n not in a.sizes:
                 continue
-            q = step_parts(n, settled_bed(n, a.settle, a.dt), a.dt, 100, a.repeat)
+            q = step_parts(n, beds[n], a.dt, 100, a.repeat)
             pair = q["forces"] - q["forces without pairs"]
             rest = q["step"] - q["forces"] - q["powers"]
             print(

@@ -119,10 +119,8 @@ def side_by_side(after: pd.DataFrame, before: pd.DataFrame | None) -> pd.DataFra
     """`after` alone, or each column as (before, after) pairs."""
     if before is None:
         return after
-    both = pd.concat({"before": before, "after": after}, axis=1)
-    return both.swaplevel(axis=1)[list(after.columns)].reindex(
-        columns=pd.MultiIndex.from_product([after.columns, ["before", "after"]])
-    )
+    both = pd.concat({"before": before, "after": after}, axis=1).swaplevel(axis=1)
+    return both.reindex(columns=pd.MultiIndex.from_product([after.columns, ["before", "after"]]))
 
 
 def main() -> None:
@@ -138,23 +136,28 @@ def main() -> None:
     old = run_tables(newest_log(args.before), args.before / "results" / "benchmarks") if args.before else None
     print(f"log: {now['log']}" + (f"\nbefore: {old['log']}" if old else ""))
     fmt = {"float_format": lambda v: f"{v:.3g}"}
+    labelled = (("before", old), ("after", now)) if old else (("", now),)
+
+    def this_run(column: str):  # the column of this run in a table from side_by_side
+        return (column, "after") if old else column
+
     per_rule = side_by_side(now["per_rule"], old["per_rule"] if old else None)
-    per_rule = per_rule.sort_values(per_rule.columns[3 if old else 1], ascending=False)
+    per_rule = per_rule.sort_values(this_run("job_seconds"), ascending=False)
     print("\nper rule (job-seconds from the log's start and finish stamps)")
     print(per_rule.to_string(**fmt))
     if not now["engine_runs"].empty:
         runs = side_by_side(now["engine_runs"], old["engine_runs"] if old else None)
-        runs = runs.sort_values(runs.columns[3 if old else 1], ascending=False)
+        runs = runs.sort_values(this_run("cpu_s"), ascending=False)
         print("\nengine runs (benchmark files: CPU and wall seconds)")
         print(runs.to_string(**fmt))
-        for label, r in (("before", old), ("after", now)) if old else (("", now),):
+        for label, r in labelled:
             print(
                 f"\nper engine, all rules{' ' + label if label else ''}: "
                 + ", ".join(f"{e} {m:.1f} CPU min" for e, m in r["per_engine"].items())
                 + f"; total {r['per_engine'].sum():.1f}"
             )
     load = os.getloadavg()
-    for label, r in (("before", old), ("after", now)) if old else (("", now),):
+    for label, r in labelled:
         print(
             f"\n{label + ': ' if label else ''}elapsed {r['elapsed'] / 60:.1f} min; job-seconds "
             f"{r['job_seconds'] / 60:.1f} min, {r['job_seconds'] / r['elapsed'] if r['elapsed'] else float('nan'):.2f} "
