@@ -27,7 +27,7 @@ from damper_analysis.engines.base import (
 )
 from damper_analysis.model.contact_damping import scene_restitution
 from damper_analysis.model.contact_law import law_coefficient
-from damper_analysis.model.scene import dump_scene, required
+from damper_analysis.model.scene import Scene, dump_scene, required
 from damper_analysis.results.paraview import POST, Frame, frames_every, write_paraview
 
 LOG = "reference.log"
@@ -103,6 +103,14 @@ class ReferenceEngine(Engine):
 
     def version(self) -> str:
         return f"reference_solver (damper_analysis {__version__})"
+
+    def unsupported(self, scene: Scene) -> str | None:
+        if scene.contact.tangential != "mindlin":
+            return (
+                f"the reference solver's kernel for contact.tangential {scene.contact.tangential!r} is not built "
+                "yet (it comes as a part of the step's contact law)"
+            )
+        return None
 
     def write_inputs(self, plan: RunPlan, outdir: Path) -> Path:
         """The reference solver has no deck: the run's recorded scene is its whole input."""

@@ -13,6 +13,10 @@ tangential_model_history.h), which the reference solver implements too:
   energy 1/2 k_t |s|^2;
 - damping gamma = -2 sqrt(5/6) beta sqrt(S m*), S_n = 2 Y* sqrt(R* delta), with
   beta = ln e / sqrt(ln^2 e + pi^2) for the law's coefficient e.
+
+The tangential laws without a spring (model.scene TANGENTIAL_LAWS: the paper's eq. 4,
+f_t = -min(mu |f_n|, gamma_s sqrt(delta) |v_t|) v_t/|v_t|, and eq. 2, its gamma_s -> inf
+limit) have the closed forms below (slip_rate, branch_speed, creep_speed).
 """
 
 from __future__ import annotations
@@ -113,3 +117,33 @@ def hertz_max_overlap(p: Pair, v: float) -> float:
 def hertz_contact_time(p: Pair, v: float) -> float:
     """Elastic Hertz contact duration, 2.868 (m*^2 / (R* Y*^2 v))^(1/5) (Johnson 1985, 11.24)."""
     return 2.868 * (p.m * p.m / (p.R * p.Y * p.Y * v)) ** 0.2
+
+
+def static_overlap(p: Pair, force: float) -> float:
+    """The Hertz overlap that carries a steady normal force: (F / (4/3 Y* sqrt(R*)))^(2/3), m."""
+    return (force / hertz_constant(p)) ** (2.0 / 3.0)
+
+
+# A solid sphere's contact point answers a tangential force F with the acceleration
+# F (1/m + r^2/I) = 7/2 F/m (I = 2/5 m r^2); for a pair, 7/2 F/m* with m* = m_i m_j/(m_i + m_j).
+SLIP_INERTIA = 3.5
+
+
+def slip_rate(p: Pair, gamma_s: float, delta: float) -> float:
+    """Decay rate of the slip velocity of a contact in eq. 4's viscous branch, 1/s: with
+    f_t = -gamma_s sqrt(delta) v_t and nothing else tangential, dv_t/dt = -lambda v_t with
+    lambda = 7/2 gamma_s sqrt(delta) / m* (solid spheres, no rolling resistance)."""
+    return SLIP_INERTIA * gamma_s * math.sqrt(delta) / p.m
+
+
+def branch_speed(mu: float, normal_force: float, gamma_s: float, delta: float) -> float:
+    """The slip speed where eq. 4's two branches meet, mu |f_n| / (gamma_s sqrt(delta)), m/s:
+    slower slips are viscous, faster ones Coulomb."""
+    return mu * abs(normal_force) / (gamma_s * math.sqrt(delta))
+
+
+def creep_speed(tangential_load: float, gamma_s: float, delta: float) -> float:
+    """The steady slip speed under a steady tangential load F below mu |f_n| (eq. 4, viscous
+    branch), F / (gamma_s sqrt(delta)), m/s: a contact under load never sticks; at the
+    friction limit F = mu |f_n| it creeps at branch_speed."""
+    return tangential_load / (gamma_s * math.sqrt(delta))

@@ -293,22 +293,55 @@ class Friction(PairValues):
     particle_wall: Annotated[Number, Field(ge=0)]
 
 
+class TangentialDamping(PairValues):
+    """gamma_s of the paper's eq. 4 per contact type, N s m^-3/2 (force per slip speed and
+    per square root of overlap)."""
+
+    particle_particle: Annotated[Number, Field(gt=0)]
+    particle_wall: Annotated[Number, Field(gt=0)]
+
+
+# The tangential laws a scene can ask for (`contact.tangential`; docs/paper.md, "The model"):
+#   mindlin          the Hertz-Mindlin law (LIGGGHTS' `tangential history`): an incremental
+#                    spring k_t = 8 G* sqrt(R* delta) with a dashpot, capped at mu |f_n|;
+#                    static stick. The default.
+#   viscous_coulomb  the paper's eq. 4 (Haff-Werner form): f_t = -min(mu |f_n|, gamma_s
+#                    |v_t| sqrt(delta)) v_t / |v_t|, v_t the slip velocity of the contact
+#                    points; no spring, no stick (a sliding contact creeps).
+#   coulomb          the paper's eq. 2: f_t = -mu |f_n| v_t / |v_t| (0 at v_t = 0); no spring.
+# mu is `contact.friction` in every law (the paper's mu of eq. 2 and mu_d of eq. 4).
+TANGENTIAL_LAWS = ("mindlin", "viscous_coulomb", "coulomb")
+
+
 class Contact(_Strict):
     """Contact coefficients. The normal damping is given one of two ways: `restitution`,
     the achieved value of a binary collision per contact type, or `damping_constant`, the
     paper's c_n of f_n = k_n delta^(3/2) + c_n delta^(1/4) d(delta)/dt (N s m^-5/4), one
     for every contact, whose restitution then depends on material and size
-    (damper_analysis.model.contact_damping)."""
+    (damper_analysis.model.contact_damping). The tangential law is `tangential` (see
+    TANGENTIAL_LAWS); `viscous_coulomb` needs `tangential_damping` (gamma_s)."""
 
     restitution: Restitution | None = None
     damping_constant: Positive | None = None
     friction: Friction | None = None
     rolling_friction: Friction | None = None
+    tangential: Literal["mindlin", "viscous_coulomb", "coulomb"] = "mindlin"
+    tangential_damping: TangentialDamping | None = None
 
     @model_validator(mode="after")
     def _one_damping(self) -> Contact:
         if (self.restitution is None) == (self.damping_constant is None):
             raise ValueError("give exactly one of restitution or damping_constant")
+        if self.tangential == "viscous_coulomb" and self.tangential_damping is None:
+            raise ValueError(
+                "contact.tangential 'viscous_coulomb' (the paper's eq. 4) needs contact.tangential_damping "
+                "(gamma_s in N s m^-3/2, particle_particle and particle_wall)"
+            )
+        if self.tangential != "viscous_coulomb" and self.tangential_damping is not None:
+            raise ValueError(
+                f"contact.tangential_damping is given but contact.tangential is {self.tangential!r}; it belongs "
+                "to 'viscous_coulomb' (the paper's eq. 4) only"
+            )
         return self
 
 
@@ -367,6 +400,11 @@ class Scene(_Strict):
         )
         _effect_parameter(fx.damper, "container.damper", c.damper, "effects.damper")
         _effect_parameter(fx.settling, "numerics.settling_time", num.settling_time, "effects.settling")
+        if self.contact.tangential != "mindlin" and not fx.friction:
+            raise ValueError(
+                f"contact.tangential {self.contact.tangential!r} is a friction law; it needs effects.friction "
+                "(without friction there is no tangential force)"
+            )
         if fx.rolling_resistance and not fx.friction:
             raise ValueError(
                 "effects.rolling_resistance needs effects.friction (rolling resistance acts through contact friction)"
@@ -422,7 +460,12 @@ class Scene(_Strict):
 
     def digest(self) -> str:
         """A stable hash of the validated scene (materials resolved): same physics, same hash."""
-        text = json.dumps(self.model_dump(mode="json"), sort_keys=True, separators=(",", ":"))
+        data = self.model_dump(mode="json")
+        if data["contact"]["tangential"] == "mindlin":
+            # the default law leaves the hash as it was before the law was a choice (run
+            # folders written then still match their recorded scene)
+            del data["contact"]["tangential"], data["contact"]["tangential_damping"]
+        text = json.dumps(data, sort_keys=True, separators=(",", ":"))
         return hashlib.sha256(text.encode()).hexdigest()[:16]
 
 

@@ -45,6 +45,7 @@ from damper_analysis.engines.liggghts.effects import OVERLAP, PARTICLES_DUMP, PO
 from damper_analysis.engines.liggghts.reader import build_trace, loop_seconds_per_step, read_particle_dump, warnings
 from damper_analysis.engines.liggghts.types import restitution_mapping
 from damper_analysis.engines.process import ProcessEngine, engine_environment
+from damper_analysis.model.scene import Scene
 from damper_analysis.results.paraview import Frame, write_paraview
 
 LOG = "liggghts.log"
@@ -122,6 +123,14 @@ class LiggghtsEngine(ProcessEngine):
         MAX_OVERLAP,
     )
     outputs = (DECK, DATA, MESH, ROWS, CONTACTS_PP, CONTACTS_PW, *CONTACTS_LAST.values(), FINAL, OVERLAP, LOG, POST)
+
+    def unsupported(self, scene: Scene) -> str | None:
+        if scene.contact.tangential != "mindlin":
+            return (
+                f"the LIGGGHTS adapter runs the Hertz-Mindlin tangential law only (contact.tangential "
+                f"{scene.contact.tangential!r}); use the reference engine"
+            )
+        return None
 
     def version(self) -> str:
         return liggghts_version()

@@ -502,6 +502,14 @@ class YadeEngine(ProcessEngine):
         return yade_version()
 
     def unsupported(self, scene: Scene) -> str | None:
+        if scene.contact.tangential != "mindlin":
+            return (
+                f"YADE has no contact law without a tangential spring (contact.tangential "
+                f"{scene.contact.tangential!r}, the paper's eq. 2 or 4): every Law2 for spheres in YADE 2023.02a "
+                "keeps an incremental shear spring (CundallStrack, Mindlin, ViscEl, Luding), and ViscEl with "
+                "ks = 0 leaves its viscous shear force uncapped by Coulomb, on a linear normal spring; use the "
+                "reference engine"
+            )
         if scene.effects.rolling_resistance:
             return (
                 "the YADE adapter does not model rolling resistance (effects.rolling_resistance); "

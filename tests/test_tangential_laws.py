@@ -1,0 +1,115 @@
+"""The tangential laws without a spring (the paper's eq. 4 `viscous_coulomb` and eq. 2
+`coulomb`, model.scene TANGENTIAL_LAWS): the scene option's validation, and an engine
+without the law refusing it before anything is written."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from damper_analysis.engines import get_engine
+from damper_analysis.engines.base import EngineError
+from damper_analysis.model import contact_law
+from damper_analysis.model.scene import SceneError, scene_from_dict
+
+MU = 0.3
+G = 9.81
+R = 0.002
+V0 = 0.1  # m/s
+STEEL = "steel_45Mn2"
+
+
+def sphere_scene(law: str, gamma_s: float | None, *, duration: float, excitation: dict | None = None) -> dict:
+    contact: dict = {
+        "restitution": {"particle_particle": 0.7, "particle_wall": 0.7},
+        "friction": {"particle_particle": MU, "particle_wall": MU},
+        "tangential": law,
+    }
+    if gamma_s is not None:
+        contact["tangential_damping"] = {"particle_particle": gamma_s, "particle_wall": gamma_s}
+    moving = excitation is not None
+    return {
+        "name": f"slide_{law}",
+        "container": {
+            "inner_size": [0.1, 0.02, 0.02],
+            "wall_material": STEEL,
+            "excitation": excitation or {"kind": "fixed"},
+        },
+        "particles": {
+            "material": STEEL,
+            "diameter": 2 * R,
+            "positions": [[0.0, 0.0, R]],
+            "velocities": [[0.0 if moving else V0, 0.0, 0.0]],
+        },
+        "contact": contact,
+        "effects": {"gravity": True, "friction": True},
+        "numerics": {"timestep_fraction": 0.1, "duration": duration, "output_interval": 2e-4},
+    }
+
+
+def floor_pair():
+    from damper_analysis.model.materials import library
+
+    steel = library()[STEEL]
+    return contact_law.pair("pw", steel, R, steel)
+
+
+def run(engine: str, data: dict, tmp_path):
+    scene = scene_from_dict(data)
+    trace = get_engine(engine).run(scene, tmp_path / engine / data["name"])
+    return trace.table
+
+
+def speeds(table):
+    p = floor_pair()
+    m = p.m
+    inertia = 0.4 * m * R * R
+    v = np.sqrt(2 * table["e_part_kin"].to_numpy() / m)
+    w = np.sqrt(2 * table["e_part_rot"].to_numpy() / inertia)
+    return table["t"].to_numpy(), v, w
+
+
+@pytest.mark.parametrize(
+    "contact, fragment",
+    [
+        ({"tangential": "viscous_coulomb"}, r"needs contact\.tangential_damping"),
+        (
+            {"tangential": "coulomb", "tangential_damping": {"particle_particle": 1.0, "particle_wall": 1.0}},
+            "belongs to 'viscous_coulomb'",
+        ),
+        ({"tangential": "stick"}, "tangential"),
+        (
+            {"tangential": "viscous_coulomb", "tangential_damping": {"particle_particle": -1.0, "particle_wall": 1.0}},
+            "greater than 0",
+        ),
+    ],
+)
+def test_a_bad_tangential_law_is_refused_naming_the_field(contact, fragment):
+    data = sphere_scene("mindlin", None, duration=0.01)
+    data["contact"] = {**data["contact"], **contact}
+    with pytest.raises(SceneError, match=fragment):
+        scene_from_dict(data)
+
+
+def test_a_friction_law_needs_friction():
+    data = sphere_scene("coulomb", None, duration=0.01)
+    data["effects"]["friction"] = False
+    del data["contact"]["friction"]
+    with pytest.raises(SceneError, match=r"needs effects\.friction"):
+        scene_from_dict(data)
+
+
+def test_the_default_law_keeps_the_scene_hash():
+    data = sphere_scene("mindlin", None, duration=0.01)
+    explicit = scene_from_dict(data)
+    del data["contact"]["tangential"]
+    assert scene_from_dict(data).digest() == explicit.digest()
+    assert scene_from_dict(sphere_scene("coulomb", None, duration=0.01)).digest() != explicit.digest()
+
+
+@pytest.mark.parametrize("engine", ["reference", "liggghts", "yade"])
+def test_an_engine_without_the_law_refuses_it_before_writing(engine, tmp_path):
+    scene = scene_from_dict(sphere_scene("coulomb", None, duration=0.01))
+    with pytest.raises(EngineError, match=r"contact\.tangential 'coulomb'"):
+        get_engine(engine).run(scene, tmp_path / "run")
+    assert not (tmp_path / "run").exists()
