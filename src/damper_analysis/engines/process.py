@@ -186,7 +186,11 @@ def run_logged(
     proc = watchdog = follower = None
     finished = False
     try:
-        with open(log, "wb", buffering=0) as out:
+        # The log is the owner's only (0600): an engine prints what it is given and where it
+        # runs, and a log is kept in shared result folders.
+        fd = os.open(log, os.O_WRONLY | os.O_CREAT | os.O_TRUNC, 0o600)
+        os.fchmod(fd, 0o600)  # a previous run's log keeps no wider mode
+        with open(fd, "wb", buffering=0) as out:
             try:
                 proc = subprocess.Popen(
                     _line_buffered(list(cmd)),

@@ -1,7 +1,8 @@
 """YADE 2023.02a behind the engine interface: scene -> script -> run -> standard trace.
 
-The script (templates/yade/script.py.j2) is run headless, `yade -n -x script.py`, by the
-system python3 of the Debian package (not the venv). It uses the Hertz-Mindlin law
+The script (templates/yade/script.py.j2) is run headless as `yade -n -x script.py` would
+run it, by the system python3 of the Debian package (not the venv), but without YADE's TCP
+Python prompt and XML-RPC server (engines/yade/headless.py: the launcher run as a module). It uses the Hertz-Mindlin law
 `Ip2_FrictMat_FrictMat_MindlinPhys` + `Law2_ScGeom_MindlinPhys_Mindlin(calcEnergy=True)`,
 the closed box as six `utils.box` walls in one clump (mass M set by hand, free along x
 only), the box spring and damper applied by a PyRunner between InteractionLoop and
@@ -132,11 +133,27 @@ MIDSTEP_THIN_BELOW = 0.05
 MIDSTEP_THIN_MAX = 100
 
 
+HEADLESS = Path(__file__).with_name("headless.py")  # runs the launcher as a module: no servers
+
+
 def yade_executable() -> str:
     path = shutil.which("yade")
     if path is None:
         raise EngineError("yade is not installed (Debian package `yade`; expected `yade` on PATH)")
     return path
+
+
+def yade_interpreter(launcher: str) -> str:
+    """The Python that YADE's launcher names on its #! line (Debian's python3.11)."""
+    try:
+        with open(launcher, "rb") as f:
+            first = f.readline(4096).decode(errors="replace")
+    except OSError as err:
+        raise EngineError(f"cannot read YADE's launcher {launcher}: {err.strerror}") from None
+    words = first[2:].split() if first.startswith("#!") else []
+    if not words:
+        raise EngineError(f"YADE's launcher {launcher} is not a Python script (no #! line)")
+    return words[1] if Path(words[0]).name == "env" and len(words) > 1 else words[0]
 
 
 @lru_cache(maxsize=1)
@@ -523,7 +540,11 @@ class YadeEngine(ProcessEngine):
         return write_rendered("yade", "script.py.j2", context(plan)[0], Path(outdir) / SCRIPT)
 
     def command(self, plan: RunPlan) -> list[str]:
-        return [yade_executable(), "-n", "-x", "-j", str(plan.options["threads"]), SCRIPT]
+        """`yade -n -x -j N script.py` without YADE's servers: the launcher run as a
+        module by its own interpreter."""
+        launcher = yade_executable()
+        threads = str(plan.options["threads"])
+        return [yade_interpreter(launcher), str(HEADLESS), launcher, "-n", "-x", "-j", threads, SCRIPT]
 
     def progress_of(self, line: str, plan: RunPlan) -> float | None:
         # "PROGRESS settling|run <fraction of the stage>" -> fraction of all steps
