@@ -16,6 +16,7 @@ from damper_analysis.results.envelope import (
     active_amplitude,
     active_time,
     crossing_time,
+    dissipation_knee,
     envelope_metrics,
     fit_envelope,
     half_cycle_peaks,
@@ -85,7 +86,12 @@ def test_fit_decay_time_and_regime_follow_from_the_fit():
     a0, _, _, a_k, lam_t = params
     exact = t_k + math.log(a_k / (0.05 * a0)) / lam_t  # 0.25 mm lies in the tail
     assert m["fit_decay_time"] == pytest.approx(exact, rel=0.01)
-    assert m["dominant_regime"] == "tail" and m["active_fraction"] == pytest.approx(t_k / exact, rel=0.02)
+    assert m["fit_knee_time"] == pytest.approx(t_k, rel=0.01)
+    # the fit window ends at the first peak below 5 % and EXTRA_PEAKS more, not at the end of the run
+    assert m["envelope_fit"]["amplitude_last"] < 0.05 * a0 and m["envelope_fit"]["t_last"] < 0.8 * t[-1]
+    assert not m["fit_window_censored"] and not m["fit_decay_extrapolated"]
+    # the regime split is the dissipation knee, which needs the energy tallies this trace lacks
+    assert not m["knee_identified"] and "no box damper" in m["knee_note"] and m["dominant_regime"] is None
     # above the knee the threshold is reached in the active regime: closed form
     m20 = envelope_metrics(t, x, 0.4)
     assert m20["fit_decay_time"] == pytest.approx(active_time(a0, 0.4 * a0, params[1], params[2]), rel=0.01)
@@ -132,3 +138,37 @@ def test_a_half_cycle_cut_by_the_end_of_the_run_is_not_a_peak():
     assert tp[-1] < t[-1] - 0.2 * math.pi / OMEGA
     # so a run that ends before its envelope reaches the threshold has not decayed
     assert math.isnan(crossing_time(t, x, 0.5))
+
+
+def test_fit_window_does_not_depend_on_the_run_s_length():
+    """A run cut shorter (a calibration trial) fits the same peaks once it reaches the floor."""
+    params = CASES["number-like"]
+    t, x, _ = synthetic_decay(params, duration=3.0, seed=4)
+    long = envelope_metrics(t, x, 0.05)
+    end = long["envelope_fit"]["t_last"] + 0.02
+    keep = t <= end + 0.05
+    short = envelope_metrics(t[keep], x[keep], 0.05)
+    assert short["envelope_fit"]["t_last"] == long["envelope_fit"]["t_last"]
+    assert short["fit_decay_time"] == pytest.approx(long["fit_decay_time"], rel=1e-9)
+    # cut before the window's end: flagged as censored
+    cut = t <= 0.5 * long["fit_decay_time"]
+    assert envelope_metrics(t[cut], x[cut], 0.05)["fit_window_censored"]
+
+
+def test_dissipation_knee_is_where_the_damper_takes_over():
+    """Half cycles of a decaying cosine; the fill dissipates twice the damper's share per
+    half cycle before half cycle K and half of it after: the knee is at K's start, to the
+    window's resolution (one half cycle)."""
+    t = np.arange(0.0, 2.0, 1e-4)
+    x = A0 * np.exp(-1.0 * t) * np.cos(OMEGA * t)
+    half = np.floor(OMEGA * t / math.pi + 0.5)  # half-cycle index (zero crossings at (k + 1/2) pi)
+    damper = 1e-6 * half  # 1 uJ per half cycle
+    K = 20
+    fill = 1e-6 * np.where(half < K, 2.0 * half, 2.0 * K + 0.5 * (half - K))
+    knee = dissipation_knee(t, x, damper, damper + fill)
+    t_knee = (K - 0.5) * math.pi / OMEGA
+    assert knee["knee_identified"]
+    assert abs(knee["knee_time"] - t_knee) <= 1.01 * math.pi / OMEGA
+    # the damper always ahead, or the fill ahead to the end: not identified, saying why
+    assert "from the release" in dissipation_knee(t, x, damper, 1.5 * damper)["knee_note"]
+    assert "to the end of the run" in dissipation_knee(t, x, damper, 3.5 * damper)["knee_note"]

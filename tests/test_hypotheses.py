@@ -76,10 +76,14 @@ def test_shared_runs_are_run_once(hs):
 
 
 def test_confirming_a_set_that_reads_another_s_runs_runs_those_on_the_confirming_engine():
-    """The knee set reads today's runs at the knee: confirming it runs today's cases on
-    LIGGGHTS (the knee set owns none), and the knee reads those LIGGGHTS runs."""
-    confirmed = H.load_hypotheses(STUDY, CONFIG["overrides"], only=["knee"])
-    confirmed = dataclasses.replace(confirmed, confirm={"engine": "liggghts", "set": "knee"})
+    """A set that reads today's runs at the knee (`share_all: today`): confirming it runs
+    today's cases on LIGGGHTS (the reading set owns none), and it reads those LIGGGHTS runs."""
+    confirmed = H.load_hypotheses(STUDY, CONFIG["overrides"], only=["knee", "today"])
+    knee = confirmed.set("knee")
+    reader = dataclasses.replace(knee, shared={(st, c): "today" for st, s in knee.studies.items() for c in s.cases})
+    confirmed = dataclasses.replace(
+        confirmed, sets={**confirmed.sets, "knee": reader}, confirm={"engine": "liggghts", "set": "knee"}
+    )
     assert confirmed.run_keys("knee") == []
     today = {(st, c) for st, c, e, _ in confirmed.run_keys("today") if e == "liggghts"}
     assert today == {(st, c) for st, s in confirmed.set("knee").studies.items() for c in s.cases}
@@ -128,16 +132,56 @@ def test_scores_of_runs_whose_order_is_known(hs):
     assert 0.1 < noisy["p_order"] < 0.9
 
 
+def verdict_of(s, runs, i, calibration=None, measure="fit"):
+    return H.set_verdicts(s, runs, calibration or {}, measure)[i][1]
+
+
 def test_verdicts_follow_the_stated_criteria(hs):
     s = hs.set("size_box")  # tests: size order, d5 faster than d8
     clear = synthetic_runs({"d4": 1.3, "d5": 1.5, "d8": 1.6}, 0.005)
-    assert H.apply_test(s.tests[0], clear, s)[0] == "supported"
-    assert H.apply_test(s.tests[1], clear, s)[0] == "supported"
+    assert verdict_of(s, clear, 0) == "supported"
+    assert verdict_of(s, clear, 1) == "supported"
     wrong = synthetic_runs({"d4": 1.3, "d5": 1.6, "d8": 1.2}, 0.005)
-    assert H.apply_test(s.tests[0], wrong, s)[0] == "refuted"
-    assert H.apply_test(s.tests[1], wrong, s)[0] == "refuted"
+    assert verdict_of(s, wrong, 0) == "refuted"
+    assert verdict_of(s, wrong, 1) == "refuted"
     unclear = synthetic_runs({"d4": 1.3, "d5": 1.5, "d8": 1.51}, 0.2)
-    assert H.apply_test(s.tests[1], unclear, s)[0] == "not resolved"
+    assert verdict_of(s, unclear, 1) == "not resolved"
+    # the evidence is a 95 % paired t-interval with its n and the family-corrected p
+    evidence = H.set_verdicts(s, clear, {}, "fit")[1][2]
+    assert "95 % paired t-CI" in evidence and "n = 6" in evidence and "Holm p" in evidence
+
+
+def test_a_difference_of_2_standard_errors_is_not_resolved_by_the_t_test_at_n_6(hs):
+    """With 6 seeds t(0.975, 5) = 2.57: a paired difference of 2.2 standard errors was
+    resolved by the old 2-SE rule and is not by the t-test (before the Holm correction)."""
+    s = hs.set("size_box")
+    runs = synthetic_runs({"d4": 1.3, "d5": 1.5, "d8": 1.6}, 0.005)
+    d5 = runs["case"] == "d5"
+    noise = np.array([1.0, -1.0, 1.0, -1.0, 1.0, -1.0])  # sd 1.095 x 0.01, mean 0
+    base = runs.loc[runs["case"] == "d8", "fit_decay_time"].to_numpy()
+    runs.loc[d5, "fit_decay_time"] = base - 0.01 * (2.2 * 1.095 / math.sqrt(6)) + 0.01 * noise
+    c = H.compare(runs, "fit_decay_time", "d5", "d8")
+    assert 0.05 < c.p < 0.1  # |t| = 2.2
+    assert verdict_of(s, runs, 1) == "not resolved"
+
+
+def test_a_study_whose_calibration_did_not_converge_is_not_scored(hs):
+    s = hs.set("size_box")
+    clear = synthetic_runs({"d4": 1.3, "d5": 1.5, "d8": 1.6}, 0.005)
+    missed = {"size": {"value": 0.0, "achieved_decay_time": 0.9, "target_decay_time": 1.5, "converged": False,
+                       "within_seed_noise": False, "bracketed": False, "note": "NOT converged"}}  # fmt: skip
+    assert verdict_of(s, clear, 0, missed) == "not scored"
+    assert H.overall([v for _, v, _ in H.set_verdicts(s, clear, missed, "fit")]) == "not resolved"
+    near = {"size": {**missed["size"], "within_seed_noise": True}}
+    assert verdict_of(s, clear, 0, near) == "supported"
+
+
+def test_verdicts_are_read_on_the_set_s_measure_and_on_the_headline_side_by_side(hs):
+    runs = synthetic_runs({"d4": 1.3, "d5": 1.5, "d8": 1.6}, 0.005)
+    runs["set"] = "size_box"
+    v = H.verdicts(hs, runs, {})
+    assert set(v["measure"]) == {"fit", "crossing"}
+    assert set(v.loc[v["test"] == "overall", "measure"]) == {"fit", "crossing"}
 
 
 def test_threshold_orders_read_the_columns_of_each_threshold():
@@ -152,6 +196,19 @@ def test_threshold_orders_read_the_columns_of_each_threshold():
     t = threshold_orders(runs, info, [0.2, 0.05]).set_index(["measure", "threshold"])
     assert t.loc[("crossing_time", 0.05), "kendall_tau"] == 1 and t.loc[("crossing_time", 0.05), "resolved"]
     assert t.loc[("crossing_time", 0.2), "kendall_tau"] == -1
+
+
+def test_no_order_is_read_at_a_threshold_a_case_did_not_reach():
+    info = {"size": {"cases": {c: {"paper_simulated": p} for c, p in (("d4", 1.3), ("d5", 1.5), ("d8", 1.6))}}}
+    runs = synthetic_runs({"d4": 1.3, "d5": 1.5, "d8": 1.6}, 0.001)
+    runs["crossing_time_q01"] = runs["crossing_time"].where(runs["case"] != "d8")  # d8 never reaches 1 %
+    runs["fit_decay_time_q01"] = runs["crossing_time"]
+    runs["fit_decay_extrapolated_q01"] = runs["case"] != "d4"
+    t = threshold_orders(runs, info, [0.01]).set_index("measure")
+    crossing = t.loc["crossing_time"]
+    assert pd.isna(crossing["order"]) and pd.isna(crossing["kendall_tau"]) and pd.isna(crossing["matches_paper"])
+    assert crossing["not_decayed"] == "d8" and not crossing["resolved"]
+    assert t.loc["fit_decay_time", "extrapolated"] == pytest.approx(2 / 3)
 
 
 def test_hypotheses_target_plans_every_set_case_and_seed(tmp_path, hs):
@@ -194,7 +251,7 @@ def test_tiny_hypothesis_study_end_to_end(tmp_path):
     assert scores["kendall_tau"].between(-1, 1).all() and scores["p_order"].between(0, 1).all()
     verdicts = pd.read_csv(root / "verdicts.csv")
     assert set(verdicts.loc[verdicts["test"] == "overall", "set"]) == set(hs.sets)
-    assert verdicts["verdict"].isin(["supported", "refuted", "not resolved", "not run"]).all()
+    assert verdicts["verdict"].isin(["supported", "refuted", "not resolved", "not run", "not scored"]).all()
     head = yaml.safe_load((root / "headline.yaml").read_text())
     assert head["headline"] in ("crossing", "fit") and head["cpu_seconds"]["total"] > 0
     runs = pd.read_csv(root / "runs.csv")

@@ -4,6 +4,8 @@ without the law refusing it before anything is written."""
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pytest
 
@@ -113,3 +115,18 @@ def test_an_engine_without_the_law_refuses_it_before_writing(engine, tmp_path):
     with pytest.raises(EngineError, match=r"contact\.tangential 'coulomb'"):
         get_engine(engine).run(scene, tmp_path / "run")
     assert not (tmp_path / "run").exists()
+
+
+def test_softening_keeps_the_viscous_coefficient_of_a_loaded_contact():
+    from damper_analysis.model.materials import library
+    from damper_analysis.model.softening import softened
+
+    scene = scene_from_dict(sphere_scene("viscous_coulomb", 20.0, duration=0.01))
+    soft = softened(scene, 0.1)
+    p = floor_pair()
+    q = contact_law.pair("pw", soft.particles.groups[0].material, R, soft.container.wall_material)
+    weight = p.m * 9.81
+    c = 20.0 * math.sqrt(contact_law.static_overlap(p, weight))
+    gamma = soft.contact.tangential_damping.particle_wall
+    assert gamma * math.sqrt(contact_law.static_overlap(q, weight)) == pytest.approx(c, rel=1e-12)
+    assert library()[STEEL].E == scene.container.wall_material.E  # the scene itself is unchanged

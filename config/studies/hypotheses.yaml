@@ -7,17 +7,21 @@
 #
 # Written before the runs: every set says what it claims (`hypothesis`), what would support
 # and what would refute it (`supports`, `refutes`), and the same as machine checks (`tests`,
-# applied by studies/hypotheses.py `apply_test`):
+# applied by studies/hypotheses.py `set_verdicts`):
 #   order: paper      every neighbour pair of the paper's order resolved in the paper's
 #                     direction -> supported; any resolved the other way -> refuted
-#   faster: [a, b]    T_a < T_b by more than 2 standard errors of the seed-paired
-#                     differences -> supported; T_a > T_b by as much -> refuted
+#   faster: [a, b]    T_a < T_b resolved -> supported; T_a > T_b resolved -> refuted
 #   any_faster: [p, b]  some case p_* faster than b (as above) -> supported; all slower -> refuted
 #   calibrated: true  the fit case's C matches the paper's time -> supported; target not
 #                     bracketed by any C in the calibration bracket -> refuted
-# anything else is "not resolved". A set's overall verdict: refuted if any test is,
-# supported if all are. The decay time of the tests is the set's `measure` (fit: the
-# two-regime envelope fit's time to the threshold; knee: the end of the active phase).
+# anything else is "not resolved". Resolved: the paired t-test of the seed-paired
+# differences (95 % paired t-CI), Holm-corrected over every comparison of the set on one
+# engine and measure, at 5 % (until 2026-12-25: more than 2 standard errors, uncorrected;
+# the tables of both rules are in docs/results/hypotheses/). A study whose calibration did
+# not converge is "not scored". A set's overall verdict: refuted if any test is, supported
+# if all are. The tests are read on the set's `measure` and on the headline measure (the
+# crossing), side by side (fit: the two-regime envelope fit's time to the threshold; knee:
+# the end of the phase in which the fill dissipates more than the box damper).
 paper: paper.yaml
 baseline: today           # the headline choice reads this set's seed spreads
 engine: reference
@@ -39,14 +43,11 @@ bootstrap: {resamples: 2000, seed: 0}
 # verdicts on the new measures are in results/accuracy/.
 overrides:
   numerics.timestep_fraction: 0.5
-# The set that scores best on the reference, confirmed on LIGGGHTS with the same seeds and
-# the reference's calibrated C. Chosen after the reference runs of every set (2026-12-24,
-# docs/results/hypotheses/): the knee and rolling_low tie on the highest mean Kendall tau
-# over the three studies on their own measures (0.22; every other set <= 0); the knee is
-# confirmed because it is the only set that gives the size order, the trend no other set
-# reproduces (rolling_low's tau comes from the number study, whose order other sets give
-# too). It reads today's runs, so confirming it runs today's cases on LIGGGHTS.
-confirm: {engine: liggghts, set: knee}
+# The set that scores best on the reference is confirmed on LIGGGHTS with the same seeds and
+# the reference's calibrated C. Until 2026-12-25 that was the knee (the only set giving the
+# size order; docs/results/hypotheses/README.md); issue 26's sets choose it again after their
+# reference runs (the paper's law needs LIGGGHTS' tangential piece), so none is named here.
+confirm: {}
 
 assumptions:  # what the sets assume beyond paper.yaml and the base scene
   seeds: 6 packing seeds per case; with the headline measure's ~1-5 % spread a difference of ~2-4 % is resolved at 2 standard errors
@@ -97,10 +98,16 @@ sets:
   literature:
     title: Restitution and friction per material (literature ranges)
     studies: [material]   # the claim is about materials; number and size keep today's steel
+    # Text corrected on 2026-12-25 after the runs (the values and tests are as run): it
+    # said ceramic and lead "move in the paper's direction relative to steel", which its
+    # own values contradict: a more elastic, smoother ceramic loses less per impact and a
+    # plastic, rough lead more, which moves ceramic slower and lead faster, against the
+    # paper's ceramic < steel < lead. The claim tested is the one below.
     hypothesis: >-
       Real materials differ in restitution and friction as much as in density: with values
-      from the literature, ceramic (hard, elastic, smooth) and lead (plastic, high friction)
-      move in the paper's direction relative to steel, and the paper's material order follows.
+      from the literature (ceramic more elastic and smoother than steel, lead far more
+      plastic and rougher), these differences, not density, set the material order, and
+      the paper's order follows.
     supports: the material order resolved in the paper's direction (ceramic < steel < lead < resin)
     refutes: ceramic resolved slower than steel, or lead resolved faster than steel
     # Both contact types get the material's value (the walls are steel). Ranges at impact
@@ -172,11 +179,9 @@ sets:
   knee:
     title: The paper's time is the end of the active phase
     measure: knee
-    # Today's runs read at the knee; the knee's own calibration (C fitted so that the fit
-    # case's knee is the paper's time) decides the `calibrated` tests. The knee depends on
-    # C only through the damper's share of the active phase's loss, so the orders are read
-    # at today's C; if a calibration does converge, its C is reported beside them.
-    share_all: today
+    # Its own runs at its own C (fitted so that the fit case's knee is the paper's time);
+    # until 2026-12-25 it read today's runs at today's C. A study whose knee calibration
+    # does not converge is not scored.
     hypothesis: >-
       The paper's "time for the amplitude to decay to zero" is where its plotted curves stop
       visibly shrinking: the end of the active phase (the knee), not a threshold deep in the
@@ -222,3 +227,86 @@ sets:
     refutes: a neighbour pair of the size order resolved the other way
     tests:
       - {study: size, order: paper}
+
+  # -- Issue 26 (stated 2026-12-25, before their runs) -------------------------------------
+  # The paper's own law: eq. 1 with one damping constant c_n for every contact (anchored as
+  # cn07: two steel 4 mm spheres at e = 0.7, the anchor whose set gave the number order) and
+  # eq. 4, the viscous friction gamma_s |v_t| sqrt(delta) capped by mu |f_n|, no spring, no
+  # static stick. gamma_s is not given; its scale is the slip decay rate of a loaded contact,
+  # lambda = 7/2 gamma_s sqrt(delta) / m* (model/contact_law.py slip_rate), against the box's
+  # omega = 58 rad/s: for a 4 mm steel sphere resting on the floor lambda / omega = 0.10,
+  # 1.0, 10 at gamma_s = 6, 60, 600 N s m^-3/2 (branch speeds 1.7, 0.17, 0.017 m/s, against
+  # box speeds of 0.05-0.3 m/s). gamma_s is fitted on that scan as C is on the fit case: the
+  # scan point with the least mean rms_log over the three studies (the crossing) is the
+  # paper's law, and its verdict is established only if seeds 7-12 give the same one.
+  paper_law_g60: &paper
+    title: "The paper's law: eq. 1 (one c_n) + eq. 4, gamma_s = 60 (lambda ~ omega)"
+    damping_anchor: {material: steel_45Mn2, diameter: 0.004, restitution: 0.7}
+    overrides:
+      contact.tangential: viscous_coulomb
+      contact.tangential_damping: {particle_particle: 60.0, particle_wall: 60.0}
+    hypothesis: >-
+      The paper's trends come from its own contact law, which has no tangential spring:
+      without static stick the bed never locks to the box, it creeps and keeps dissipating
+      below the knee, so the tail in which the decay time is read is set by the fill and not
+      by the box damper alone; more, smaller and stiffer spheres then damp faster.
+    supports: the three paper orders resolved in the paper's direction (number n100 < n70 < n30, material ceramic < steel < lead, size d4 < d5 < d8), ceramic resolved faster than steel
+    refutes: any neighbour pair of a paper order resolved the other way, or ceramic resolved slower than steel
+    tests:
+      - {study: number, order: paper}
+      - {study: material, order: paper}
+      - {study: size, order: paper}
+      - {study: material, faster: [ceramic, steel]}
+  paper_law_g6:
+    <<: *paper
+    title: "The paper's law, gamma_s = 6 (lambda ~ omega / 10: nearly free sliding)"
+    overrides:
+      contact.tangential: viscous_coulomb
+      contact.tangential_damping: {particle_particle: 6.0, particle_wall: 6.0}
+  paper_law_g600:
+    <<: *paper
+    title: "The paper's law, gamma_s = 600 (lambda ~ 10 omega: Coulomb above 2 cm/s)"
+    overrides:
+      contact.tangential: viscous_coulomb
+      contact.tangential_damping: {particle_particle: 600.0, particle_wall: 600.0}
+  paper_law_coulomb:
+    <<: *paper
+    title: "The paper's eq. 1 (one c_n) + eq. 2: pure Coulomb sliding, no spring"
+    overrides:
+      contact.tangential: coulomb
+    hypothesis: >-
+      Eq. 2 as the paper writes it, f_t = -mu f_n v_t / |v_t| (the gamma_s -> inf end of
+      the scan): Coulomb sliding without a spring, whose only stick is the chatter of the
+      explicit step about v_t = 0; with it the paper's trends follow.
+
+  # The release amplitude (assumed 5 mm; the paper gives none) decides how much of the decay
+  # lies above the knee mu g / omega^2 = 0.87 mm (the bed slides) and below it (the bed is
+  # locked and only C acts on the whole mass). C is refitted per amplitude and study on the
+  # fit case. Expected from that picture (stated before the runs): at 0.2 and 0.5 mm the
+  # bed never slides, the fill is added mass, and the heavier fill decays slower: n30 <
+  # n70 < n100 (the paper's reversed), resin < ceramic < steel < lead, the sizes (equal
+  # mass) not resolved.
+  amp_1mm: &amplitude
+    title: Release from 1 mm (about the knee)
+    overrides:
+      container.excitation.initial_displacement: 0.001
+    hypothesis: >-
+      The paper's trends are a property of the release amplitude it does not state: at a
+      release near or below the knee (the box's peak acceleration about mu g) the decay is
+      read where the fill and the damper share the loss, and the paper's orders follow.
+    supports: the three paper orders resolved in the paper's direction
+    refutes: a neighbour pair of a paper order resolved the other way (below the knee expected for number, as heavier fills decay slower)
+    tests:
+      - {study: number, order: paper}
+      - {study: material, order: paper}
+      - {study: size, order: paper}
+  amp_0p5mm:
+    <<: *amplitude
+    title: Release from 0.5 mm (below the knee)
+    overrides:
+      container.excitation.initial_displacement: 0.0005
+  amp_0p2mm:
+    <<: *amplitude
+    title: Release from 0.2 mm (far below the knee)
+    overrides:
+      container.excitation.initial_displacement: 0.0002

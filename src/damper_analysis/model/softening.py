@@ -9,7 +9,11 @@ It is not a scene field: a study case or the pipeline config asks for it with th
 override key `stiffness_scale`, applied when the case is resolved, so the resolved scene
 (the input every engine reads) carries explicit softened materials, named for it. A scene
 with the paper's damping constant (contact.damping_constant) keeps the restitutions the
-real moduli give it: softening turns the constant into those restitutions first.
+real moduli give it: softening turns the constant into those restitutions first. The
+paper's tangential damping gamma_s (eq. 4, force gamma_s sqrt(delta) |v_t|) is scaled by
+scale^(1/3): a given normal force then has the same viscous coefficient gamma_s sqrt(delta)
+(delta ~ E^(-2/3) at a given force), so the slip decay rate and the branch speed of every
+loaded contact are kept.
 """
 
 from __future__ import annotations
@@ -51,6 +55,18 @@ def softened(scene: Scene, scale: float) -> Scene:
             f"from contact.damping_constant = {scene.contact.damping_constant:.6g} N s/m^1.25 with the "
             f"unsoftened moduli: particle-particle {rest['particle_particle']:.4f}, particle-wall "
             f"{rest['particle_wall']:.4f} (contact softening x{scale:g} keeps these restitutions)"
+        )
+    if scene.contact.tangential_damping is not None:
+        gamma = scene.contact.tangential_damping
+        factor = scale ** (1.0 / 3.0)
+        data["contact"]["tangential_damping"] = {
+            "particle_particle": gamma.particle_particle * factor,
+            "particle_wall": gamma.particle_wall * factor,
+        }
+        data.setdefault("assumptions", {})["contact.tangential_damping"] = (
+            f"gamma_s x {factor:.4g} (= scale^(1/3)) from particle_particle {gamma.particle_particle:.6g}, "
+            f"particle_wall {gamma.particle_wall:.6g} N s m^-3/2: the same gamma_s sqrt(delta) at a given "
+            "normal force under contact softening"
         )
     data["container"]["wall_material"] = softened_material(data["container"]["wall_material"], scale)
     for group in data["particles"]["groups"]:

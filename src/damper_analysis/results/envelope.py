@@ -20,8 +20,19 @@ a viscous ratio zeta gives lambda = zeta omega. The time to fall from A1 to A2 i
 active regime is ln(1 + lambda_a (A1 - A2) / (r + lambda_a A2)) / lambda_a.
 
 The fit is a robust least-squares fit (soft-L1 loss, scipy.optimize.least_squares) of
-log A to the half-cycle peaks, from the release down to FIT_FLOOR of the initial
-amplitude (or the end of the run), started from the best knee of a scan over the peaks.
+log A to the half-cycle peaks, from the release down to a floor (the first peak below it
+and EXTRA_PEAKS more), started from the best knee of a scan over the peaks. The decay
+measures (envelope_metrics) put the floor at the threshold they read: the fit window ends
+at an amplitude, not at the end of the run, so a study run and a calibration trial cut
+shorter fit the same peaks whenever both reach the floor (a run that ends first is
+flagged `fit_window_censored`); a time below the floor is read from the fitted tail and
+flagged as an extrapolation.
+
+The knee of the decay measures is one physical event, the same in every case: the end of
+the phase in which the fill dissipates more than the box damper (dissipation_knee). The
+fit's own knee t_k is a parameter of the envelope model; it is weakly identified where
+the active phase is short or nearly exponential (its r ~ 0, lambda_a ~ lambda_t) and is
+kept as `fit_knee_time` only.
 Residuals are in log amplitude so that the tail, 10-100 x smaller than the release, weighs
 as much as the active phase; the soft-L1 scale LOSS_SCALE (5 % in amplitude) lets a peak
 kicked up by an impact count less than a quadratic loss would.
@@ -45,10 +56,15 @@ if TYPE_CHECKING:
 
     from damper_analysis.model.scene import Scene
 
-# Fit range: peaks down to this fraction of the initial amplitude (below the 1 % threshold
-# of the sensitivity study, so that every threshold it reads lies inside the fitted range
-# when the run reaches it).
+# Fit range of fit_envelope when called alone: peaks down to this fraction of the initial
+# amplitude (the decay measures put the floor at their threshold instead).
 FIT_FLOOR = 0.005
+# Peaks fitted below the floor (the decay measures'): the threshold is bracketed by data
+# and the tail is fitted on more than the one peak that crossed it.
+EXTRA_PEAKS = 5
+# dissipation_knee compares the fill's and the damper's dissipation over this many half
+# cycles at a time (one period and a half cycle's noise of a single impact averaged out).
+KNEE_WINDOW = 4
 # Soft-L1 loss scale in log amplitude: residuals beyond ~5 % are down-weighted.
 LOSS_SCALE = 0.05
 # A fit needs this many peaks (5 parameters).
@@ -310,18 +326,17 @@ def _starts(t: np.ndarray, a: np.ndarray, keep: int = 3) -> list[np.ndarray]:
     return starts
 
 
-def fit_envelope(t: np.ndarray, x: np.ndarray, *, floor: float = FIT_FLOOR) -> EnvelopeFit:
+def fit_envelope(t: np.ndarray, x: np.ndarray, *, floor: float = FIT_FLOOR, extra: int = 0) -> EnvelopeFit:
     """The two-regime fit of the half-cycle peaks of a free decay (see the module
-    docstring); NAN_FIT when fewer than MIN_PEAKS peaks lie in the fit range."""
+    docstring): the peaks from the release down to floor x the initial amplitude, and the
+    first `extra` peaks below it; NAN_FIT when fewer than MIN_PEAKS peaks lie in the range."""
     from scipy.optimize import least_squares
 
     tp, ap = half_cycle_peaks(t, x)
     if len(ap) == 0 or ap[0] <= 0:
         return NAN_FIT
-    keep = ap >= floor * ap[0]
-    # the fit range ends at the first peak below the floor (later ones are noise)
-    below = np.flatnonzero(~keep)
-    end = below[0] if len(below) else len(ap)
+    below = np.flatnonzero(ap < floor * ap[0])
+    end = min(below[0] + extra, len(ap)) if len(below) else len(ap)
     tp, ap = tp[:end], ap[:end]
     if len(ap) < MIN_PEAKS:
         return NAN_FIT
@@ -404,33 +419,101 @@ def _standard_errors(res: OptimizeResult, resid: np.ndarray, lo: np.ndarray, hi:
     return se
 
 
-def envelope_metrics(t: np.ndarray, x: np.ndarray, threshold: float, sensitivity: tuple[float, ...] = ()) -> dict:
+def dissipation_knee(t: np.ndarray, x: np.ndarray, e_damper: np.ndarray | None, e_total: np.ndarray | None) -> dict:
+    """The end of the fill-dominated phase of a free decay, one physical event in every
+    case: the start of the first half cycle from which the fill (every contact mechanism:
+    e_diss_total - e_diss_damper) dissipates less than the box damper over every later
+    window of KNEE_WINDOW half cycles. Before it the bed slides and collides and takes
+    most of the energy; after it the box damper does (under Hertz-Mindlin the bed has
+    locked to the box). Read from the energy tallies at the zero crossings of x, so it
+    does not depend on a fit or on the run's length once the run passes it.
+
+    Returns knee_time (s from the release), knee_amplitude (the peak of that half cycle,
+    m), knee_identified and, when it is not, knee_note saying why: no damper in the
+    trace, the damper dominating from the release, or the fill dominating to the end of
+    the run."""
+    out: dict = {"knee_time": math.nan, "knee_amplitude": math.nan, "knee_identified": False, "knee_note": None}
+    if e_damper is None or e_total is None:
+        out["knee_note"] = "no box damper in the trace: the fill is the only dissipator"
+        return out
+    t, x = np.asarray(t, dtype=float), np.asarray(x, dtype=float)
+    bounds = _half_cycles(x)[:-1]  # starts of the half cycles; the last one may be cut
+    if len(bounds) < KNEE_WINDOW + 1:
+        out["knee_note"] = f"fewer than {KNEE_WINDOW + 1} half cycles in the run"
+        return out
+    damper = np.asarray(e_damper, dtype=float)[bounds]
+    fill = np.asarray(e_total, dtype=float)[bounds] - damper
+    w = KNEE_WINDOW
+    fill_w, damper_w = fill[w:] - fill[:-w], damper[w:] - damper[:-w]  # window k: half cycles k .. k+w-1
+    fill_leads = fill_w >= damper_w
+    if not fill_leads.any():
+        out["knee_note"] = "the box damper dissipates more than the fill from the release on"
+        return out
+    k = int(np.flatnonzero(fill_leads)[-1]) + 1  # the first window after the last one the fill leads
+    if k >= len(fill_w):
+        out["knee_note"] = "the fill dissipates more than the damper to the end of the run"
+        return out
+    a = np.abs(x)
+    i0, i1 = bounds[k], bounds[k + 1]
+    out.update(
+        knee_time=float(t[i0]),
+        knee_amplitude=float(a[i0:i1].max()),
+        knee_identified=True,
+    )
+    return out
+
+
+def envelope_metrics(
+    t: np.ndarray,
+    x: np.ndarray,
+    threshold: float,
+    sensitivity: tuple[float, ...] = (),
+    *,
+    e_damper: np.ndarray | None = None,
+    e_total: np.ndarray | None = None,
+) -> dict:
     """The decay measures of one trace, as metrics.json keys (SI units):
 
     crossing_time       the threshold crossing, interpolated between peaks (crossing_time())
     fit_decay_time      the time the two-regime fit falls to threshold x the initial
-                        amplitude (fit_decay_extrapolated: below the last fitted peak, so
-                        read from the fitted tail beyond the data)
-    knee_time, knee_amplitude, active_duration, friction_rate (r), active_rate (lambda_a),
-    tail_rate (lambda_t), envelope_fit (the whole fit, its range and residual)
+                        amplitude; the fit spans the peaks down to the threshold and
+                        EXTRA_PEAKS below it (fit_window_censored: the run ended first, so
+                        the window is the run's; fit_decay_extrapolated: the time lies
+                        beyond the last fitted peak, read from the fitted tail)
+    knee_time, knee_amplitude, knee_identified, knee_note: the end of the fill-dominated
+                        phase (dissipation_knee; needs the damper's and the total tally)
+    fit_knee_time, fit_knee_amplitude: the envelope model's own knee (a fit parameter)
+    active_duration, friction_rate (r), active_rate (lambda_a), tail_rate (lambda_t),
+    envelope_fit (the whole fit, its range and residual)
     active_fraction     knee_time / fit_decay_time: the share of the decay time spent in
-                        the active regime; dominant_regime 'active' if > 0.5 else 'tail'
-    sensitivity         both times at each of the `sensitivity` thresholds (one fit)
+                        the fill-dominated phase; dominant_regime 'active' if > 0.5 else 'tail'
+    sensitivity         both times at each of the `sensitivity` thresholds (the same fit;
+                        fit_decay_extrapolated per threshold)
     """
-    fit = fit_envelope(t, x)
+    fit = fit_envelope(t, x, floor=threshold, extra=EXTRA_PEAKS)
+    _, ap = half_cycle_peaks(t, x)
+    below = np.flatnonzero(ap < threshold * ap[0]) if len(ap) and ap[0] > 0 else np.array([], dtype=int)
+    censored = not (len(below) and below[0] + EXTRA_PEAKS <= len(ap))
     a_init = float(abs(x[0])) if len(x) else math.nan
 
     def fitted(q: float) -> float:
         return fit.time_to(q * a_init) if fit.converged else math.nan
 
+    def extrapolated(q: float) -> bool:
+        return bool(fit.converged and q * a_init < fit.amplitude_last)
+
+    knee = dissipation_knee(t, x, e_damper, e_total)
     t_fit = fitted(threshold)
-    frac = fit.knee_time / t_fit if fit.converged and t_fit > 0 and math.isfinite(t_fit) else math.nan
+    t_k = knee["knee_time"]
+    frac = t_k / t_fit if math.isfinite(t_k) and t_fit > 0 and math.isfinite(t_fit) else math.nan
     out = {
         "crossing_time": crossing_time(t, x, threshold),
         "fit_decay_time": t_fit,
-        "fit_decay_extrapolated": bool(fit.converged and threshold * a_init < fit.amplitude_last),
-        "knee_time": fit.knee_time,
-        "knee_amplitude": fit.knee_amplitude,
+        "fit_decay_extrapolated": extrapolated(threshold),
+        "fit_window_censored": censored,
+        **knee,
+        "fit_knee_time": fit.knee_time,
+        "fit_knee_amplitude": fit.knee_amplitude,
         "active_duration": fit.active_duration,
         "friction_rate": fit.friction_rate,
         "active_rate": fit.active_rate,
@@ -444,6 +527,7 @@ def envelope_metrics(t: np.ndarray, x: np.ndarray, threshold: float, sensitivity
             "thresholds": [float(q) for q in sensitivity],
             "crossing_time": [crossing_time(t, x, q) for q in sensitivity],
             "fit_decay_time": [fitted(q) for q in sensitivity],
+            "fit_decay_extrapolated": [extrapolated(q) for q in sensitivity],
         }
     return out
 

@@ -127,7 +127,16 @@ def compute_metrics(
     T = period(t, x)
     # a free decay's envelope; a driven box has none (its amplitude is prescribed)
     envelope = (
-        envelope_metrics(t, x, threshold, sensitivity_thresholds()) if forcing is None and driving is None else {}
+        envelope_metrics(
+            t,
+            x,
+            threshold,
+            sensitivity_thresholds(),
+            e_damper=tab["e_diss_damper"].to_numpy() if trace.has("e_diss_damper") else None,
+            e_total=tab["e_diss_total"].to_numpy() if trace.has("e_diss_total") else None,
+        )
+        if forcing is None and driving is None
+        else {}
     )
     out = {
         "engine": trace.meta.get("engine"),

@@ -30,6 +30,8 @@ ENVELOPE_KEYS = [
     "fit_decay_time",
     "knee_time",
     "knee_amplitude",
+    "fit_knee_time",
+    "fit_knee_amplitude",
     "active_duration",
     "friction_rate",
     "active_rate",
@@ -108,11 +110,16 @@ def run_row(
     row["decay_measure"] = metrics.get("decay_measure")
     row["dominant_regime"] = metrics.get("dominant_regime")
     row["fit_decay_extrapolated"] = metrics.get("fit_decay_extrapolated")
+    row["fit_window_censored"] = metrics.get("fit_window_censored")
+    row["knee_identified"] = metrics.get("knee_identified")
+    row["knee_note"] = metrics.get("knee_note")
     sens = metrics.get("sensitivity") or {}
     for i, q in enumerate(sens.get("thresholds", [])):
         for key in ("crossing_time", "fit_decay_time"):
             v = sens[key][i]
             row[threshold_column(key, q)] = math.nan if v is None else v
+        if "fit_decay_extrapolated" in sens:
+            row[threshold_column("fit_decay_extrapolated", q)] = bool(sens["fit_decay_extrapolated"][i])
     fit = metrics.get("envelope_fit") or {}
     row["envelope_fit_rms"] = fit.get("rms", math.nan)
     row["envelope_fit_peaks"] = fit.get("n_peaks", 0)

@@ -384,7 +384,7 @@ def hypotheses_plot(hs: HypothesisStudy, scores: pd.DataFrame, runs: pd.DataFram
 
     sets = list(hs.sets)
     studies = list(dict.fromkeys(st for s in hs.sets.values() for st in s.studies))
-    fig, axes = plt.subplots(1, 1 + len(studies), figsize=(4 + 4.2 * len(studies), 0.38 * len(sets) + 2.2))
+    fig, axes = plt.subplots(1, 1 + len(studies), figsize=(4 + 4.2 * len(studies), 0.38 * len(sets) + 3.2))
     ax = axes[0]
     grid = np.full((len(sets), len(studies)), np.nan)
     for i, name in enumerate(sets):
@@ -403,6 +403,10 @@ def hypotheses_plot(hs: HypothesisStudy, scores: pd.DataFrame, runs: pd.DataFram
     ax.set_yticks(range(len(sets)), sets, fontsize=8)
     ax.set_title("Kendall tau vs the paper (text: p(paper's order))", fontsize=8)
     fig.colorbar(im, ax=ax, fraction=0.05)
+    paper_names = {
+        st: list(next(s.studies[st] for s in hs.sets.values() if st in s.studies and s.studies[st].fit).cases)
+        for st in studies
+    }
     for ax, st in zip(axes[1:], studies):
         for i, name in enumerate(sets):
             s = hs.set(name)
@@ -415,10 +419,14 @@ def hypotheses_plot(hs: HypothesisStudy, scores: pd.DataFrame, runs: pd.DataFram
                 continue
             t = g.pivot_table(index="case", columns="seed", values=col, aggfunc="first")
             ref = t.loc[study.fit].mean()
-            for k, case in enumerate(c for c in study.cases if c in t.index):
+            drawn = [c for c in study.cases if c in t.index]
+            for k, case in enumerate(drawn):
                 v = t.loc[case].to_numpy(dtype=float) / ref
                 m, se = np.nanmean(v), np.nanstd(v, ddof=1) / math.sqrt(max(np.isfinite(v).sum(), 1))
-                ax.errorbar(m, i + 0.08 * (k - 1), xerr=2 * se, fmt="o", ms=3, color=f"C{k % 10}")
+                # a case of a sweep (ceramic_e50_mu10) in its template case's colour
+                base = next((j for j, c in enumerate(paper_names[st]) if case == c or case.startswith(c + "_")), k)
+                dy = 0.6 * (k / max(len(drawn) - 1, 1) - 0.5) if len(drawn) > 4 else 0.08 * (k - 1)
+                ax.errorbar(m, i + dy, xerr=2 * se, fmt="o", ms=3, color=f"C{base % 10}")
         paper_cases = list(
             hs.set(hs.baseline or sets[0])
             .studies.get(st, next(s.studies[st] for s in hs.sets.values() if st in s.studies))
@@ -433,7 +441,8 @@ def hypotheses_plot(hs: HypothesisStudy, scores: pd.DataFrame, runs: pd.DataFram
         ax.invert_yaxis()
         ax.set_xlabel("decay time / fit case's (headline measure)", fontsize=8)
         ax.set_title(st, fontsize=9)
-        ax.legend(fontsize=6, loc="lower right")
+        # below the axes: inside it would hide the last rows' points (the ceramic sweep's)
+        ax.legend(fontsize=6, loc="upper center", bbox_to_anchor=(0.5, -0.14), ncol=2)
         ax.tick_params(labelsize=7)
     fig.suptitle("What reproduces the paper: each set's trends against the paper's (dashed)", fontsize=9)
     fig.tight_layout()

@@ -7,10 +7,12 @@ adds the tail's time, set by the damper C on the whole mass. Where a study's ord
 with the threshold, the order is a property of the reading, not of the particles.
 
 For each study x engine x measure (the crossing, the fit's time) x threshold: the cases
-ordered by their mean over seeds (a case with a seed that never reached the threshold in
-the run sorts last, as in crosscheck.trend), the paper's order, tau, and whether every
-neighbour pair of the order is resolved (more than 2 standard errors of the paired
-seed differences apart).
+ordered by their mean over seeds, the paper's order, tau, and whether every neighbour
+pair of the order is resolved (more than 2 standard errors of the paired seed differences
+apart). Censoring: a case with a seed that never reached the threshold in the run has no
+mean, so no order is read where any case did not decay (`not_decayed` names them; order,
+tau and matches_paper are empty); the fit's time below its fitted peaks is an
+extrapolation (`extrapolated`: the share of runs whose value is one).
 """
 
 from __future__ import annotations
@@ -71,20 +73,28 @@ def threshold_orders(runs: pd.DataFrame, info: dict, thresholds: list[float]) ->
                 if col not in g:
                     continue
                 means = case_means(g, col)
+                missing = [c for c in paper if not math.isfinite(means[c][0])]
                 order = sorted(means, key=lambda c: means[c][0])
+                flag = threshold_column("fit_decay_extrapolated", q)
+                extrapolated = (
+                    float(g[flag].astype(float).mean()) if measure == "fit_decay_time" and flag in g else math.nan
+                )
                 rows.append(
                     {
                         "study": study,
                         "engine": engine,
                         "measure": measure,
                         "threshold": q,
-                        "order": " < ".join(order),
+                        "order": None if missing else " < ".join(order),
                         "paper_order": " < ".join(paper),
-                        "kendall_tau": kendall_tau(order, paper),
-                        "matches_paper": order == paper,
-                        "resolved": all(paired_resolved(means[a], means[b]) for a, b in itertools.pairwise(order)),
+                        "kendall_tau": math.nan if missing else kendall_tau(order, paper),
+                        "matches_paper": None if missing else order == paper,
+                        "resolved": not missing
+                        and all(paired_resolved(means[a], means[b]) for a, b in itertools.pairwise(order)),
                         "n_seeds": int(g["seed"].nunique()),
-                        "all_decayed": all(math.isfinite(m[0]) for m in means.values()),
+                        "all_decayed": not missing,
+                        "not_decayed": " ".join(missing) or None,
+                        "extrapolated": extrapolated,
                         **{f"mean_{c}": means[c][0] for c in paper},
                     }
                 )
