@@ -268,6 +268,10 @@ class ProcessEngine(Engine):
     def command(self, plan: RunPlan) -> list[str]:
         """The command line, run in the run directory."""
 
+    def environment(self) -> dict[str, str]:
+        """The environment the engine runs in."""
+        return engine_environment()
+
     def progress_of(self, line: str, plan: RunPlan) -> float | None:
         """The fraction of the run done, if `line` reports it."""
         return None
@@ -292,6 +296,7 @@ class ProcessEngine(Engine):
                 log=log,
                 markers=self.error_markers,
                 timeout=plan.options.get("timeout"),
+                env=self.environment(),
                 on_line=on_line,
             )
         except EngineTimeout:

@@ -44,6 +44,7 @@ from damper_analysis.engines.liggghts.deck import (
 from damper_analysis.engines.liggghts.effects import OVERLAP, PARTICLES_DUMP, POST, active
 from damper_analysis.engines.liggghts.reader import build_trace, loop_seconds_per_step, read_particle_dump, warnings
 from damper_analysis.engines.liggghts.types import restitution_mapping
+from damper_analysis.engines.private_network import available, isolated
 from damper_analysis.engines.process import ProcessEngine, engine_environment
 from damper_analysis.model.scene import Scene
 from damper_analysis.results.paraview import Frame, write_paraview
@@ -60,6 +61,17 @@ BLOW_UP_ERRORS = {
 }
 
 
+# OpenMPI listens on no port for a single process: the ranks of one node talk over shared
+# memory (no TCP transport, which listens on ports 1024+ of every interface), and a single
+# rank runs without the daemon (`orted`) it would otherwise start, which listens too.
+QUIET_MPI = {"OMPI_MCA_btl": "self,vader", "OMPI_MCA_ess_singleton_isolated": "1"}
+
+
+def liggghts_environment() -> dict[str, str]:
+    """The environment LIGGGHTS runs in: engine_environment() with QUIET_MPI."""
+    return {**engine_environment(), **QUIET_MPI}
+
+
 @cache
 def liggghts_version() -> str:
     exe = shutil.which(EXECUTABLE)
@@ -73,7 +85,7 @@ def liggghts_version() -> str:
                 capture_output=True,
                 text=True,
                 timeout=30,
-                env=engine_environment(),
+                env=liggghts_environment(),
                 cwd=scratch,
                 stdin=subprocess.DEVNULL,
             ).stdout
@@ -135,13 +147,21 @@ class LiggghtsEngine(ProcessEngine):
     def version(self) -> str:
         return liggghts_version()
 
+    def environment(self) -> dict[str, str]:
+        return liggghts_environment()
+
     def write_inputs(self, plan: RunPlan, outdir: Path) -> Path:
         return write_deck(plan, outdir)
 
     def command(self, plan: RunPlan) -> list[str]:
+        """The LIGGGHTS command line; with N ranks, `mpirun -np N` on this node, in a network
+        namespace of its own where this machine allows one (engines/private_network.py:
+        OpenMPI's runtime listens on every interface while it runs)."""
         cmd = [EXECUTABLE, "-in", DECK, "-log", "none", "-echo", "screen", "-nocite"]
         if plan.options["mpi"] > 1:
             cmd = ["mpirun", "--allow-run-as-root", "-np", str(plan.options["mpi"]), *cmd]
+            if shutil.which("mpirun") is not None:  # else run_logged says that mpirun is missing
+                cmd = isolated(cmd)[0]
         return cmd
 
     def progress_of(self, line: str, plan: RunPlan) -> float | None:
@@ -171,6 +191,11 @@ class LiggghtsEngine(ProcessEngine):
                 log,
             )
         notes = warnings(log)
+        if plan.options["mpi"] > 1 and not available():
+            notes.append(
+                "mpirun ran in the machine's network namespace (no private one here: unshare --net failed): "
+                "OpenMPI's runtime listened on a TCP port of every interface while the run lasted"
+            )
         if plan.options["static_mesh"]:
             notes.append("diagnostic deck (static_mesh): the mesh did not follow the box; not a physical result")
         if plan.options["dump"]:
@@ -185,6 +210,7 @@ class LiggghtsEngine(ProcessEngine):
                 "checks": checks,
                 "escaped": checks["escaped"],
                 "mpi": plan.options["mpi"],
+                "command": " ".join(self.command(plan)),
                 "us_per_step": None if per_step is None else 1e6 * per_step,
                 "files": {"deck": DECK, "log": LOG, "mesh": MESH, "data": DATA},
             },
