@@ -166,8 +166,12 @@ def test_single_drop_rebounds_with_the_scene_restitution(tmp_path):
     velocity Verlet, so e = sqrt((E_after - m g r) / (E_before - m g r)) from the trace's
     energies is the rebound speed ratio at the contact height z = r. Measured +0.21 % (the
     contact resolved by ~45 steps; -0.12 % at the scene's earlier, smaller step); asked
-    1 %. The loss is then (1 - e^2) m g h, h the drop height: LIGGGHTS' contact dissipation,
-    closed from its balance, against a closed form (measured -0.41 %; asked 2.5 %)."""
+    1 %. The same e from the kinematics alone, which the kinetic-energy column does not
+    enter: the height z(t) (the potential energy over m g) of the rebound flight is a
+    parabola whose apex z_a gives e = sqrt((z_a - r) / h), h the drop height. (The loss
+    LIGGGHTS closes from its balance, e_diss_total, is E_before - E_after by construction,
+    so (1 - e^2) m g h would follow from the line above: its size is checked against the
+    reference's tallies in test_one_particle_box_agrees_with_reference_solver.)"""
     sc = scene("single_drop")
     tr = LiggghtsEngine().run(sc, tmp_path)
     t = tr.table
@@ -182,7 +186,18 @@ def test_single_drop_rebounds_with_the_scene_restitution(tmp_path):
     e = sc.contact.restitution.particle_wall
     achieved = math.sqrt((after - m * 9.81 * r) / (before - m * 9.81 * r))
     assert achieved == pytest.approx(e, rel=0.01)
-    assert t.e_diss_total.iloc[-1] == pytest.approx((1 - e**2) * m * 9.81 * h, rel=0.025)
+    # the rebound flight: after the impact, out of contact; z from the potential energy
+    # measured from the release height (datum-free)
+    z = (t.e_part_pot - t.e_part_pot.iloc[0]).to_numpy() / (m * 9.81) + g.positions[0][2]
+    flight = (t.t.to_numpy() > fall + 0.005) & (t.e_contact.to_numpy() == 0)
+    c2, c1, c0 = np.polyfit(t.t.to_numpy()[flight], z[flight], 2)
+    # a free flight: the fit is exact (g measured to 3e-12, the 17-digit text round trip)
+    assert -2 * c2 == pytest.approx(9.81, rel=1e-9)
+    apex = c0 - c1**2 / (4 * c2)
+    kinematic = math.sqrt((apex - r) / h)
+    # the velocities' kinetic energy and the positions tell one motion: measured equal to
+    # 4e-13; asked 1e-9 (a kinetic energy off by a factor, or a step behind, shows at 1e-3)
+    assert kinematic == pytest.approx(achieved, rel=1e-9)
     # LIGGGHTS' hertz law achieves its coefficientRestitution exactly (LIGGGHTS' beta
     # formula is exact for the delta^(1/4) dashpot): the mapping is the identity, measured
     # to 3.5e-8; asked 1e-6 (a mapping that were not the identity would show at 1e-3)
@@ -269,7 +284,9 @@ def test_baseline_energy_balance_and_decay_metrics(tmp_path):
     assert len(m["damping_ratio"]) >= 1
     # the fill damps the first cycle 8.7x more than C alone (0.041 against 0.0047, measured)
     assert m["damping_ratio"][0] > 3 * zeta_damper
-    assert math.isnan(m["decay_time"]) or m["decay_time"] > 0
+    # one period after the release the envelope is still above the 5 % threshold (the first
+    # cycle takes ~23 %, measured): no decay time, NaN and not the run's end or 0
+    assert m["threshold"] == 0.05 and math.isnan(m["decay_time"]) and math.isnan(m["crossing_time"])
     side = tr.meta["columns_doc"]
     assert "closed by the balance" in side["e_diss_total"] and "contact overlaps" in side["e_contact"]
 
