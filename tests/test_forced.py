@@ -140,9 +140,10 @@ def test_a_force_driven_empty_box_reaches_the_closed_form_steady_response(engine
     assert r.phase == pytest.approx(steady_phase(c.stiffness, c.mass, c.damper, w), rel=0.01)
     metrics = case_metrics(sc, trace)
     # the input work closes the balance: measured 1e-8 (reference), 9e-6 (LIGGGHTS), 3e-5 (YADE)
-    # of E(0) + W; the engines' usual bounds (tests/test_agreement.py) are 1e-4 to 1e-3
+    # of E(0) + W; asked ~10x each (an input work off by one step's share, 1/1500 a cycle,
+    # or a lost damper term shows at 1e-3 and above)
     assert metrics["work_input"] > 0.02  # about 0.028 J, most of it taken by the damper
-    assert metrics["balance_residual_max"] < 1e-3
+    assert metrics["balance_residual_max"] < {"reference": 1e-7, "liggghts": 1e-4, "yade": 3e-4}[engine]
     # without its input column the same trace would miss the whole work: the residual is the work
     assert trace.has("e_input")
 
