@@ -1,27 +1,32 @@
-"""Mutation check: do the tests catch a wrong engine? (project issue 17)
+"""Mutation check: do the tests catch a wrong engine or a wrong number? (project issue 17, 31)
 
-Each mutation breaks the reference solver or an engine adapter in one small, physically
-meaningful way (a wrong sign in the tangential damping, a factor 2 in the wall stiffness,
-a dropped dissipation tally, a wrong restitution mapping, a box force with the wrong
-sign, ...). For each one this script
+Each mutation breaks the reference solver, an engine adapter or the analysis layer in one
+small way of the kind a real slip would be (a wrong sign in the tangential damping, a
+factor 2 in the wall stiffness, a dropped dissipation tally; a window of 2 periods for 3,
+a linear for a logarithmic interpolation, an absolute tolerance for a relative one, `all`
+for `any`, a swapped pair, a missing normalisation). For each one this script
 
 1. copies the tree (the files git tracks, as they are on disk) into a temporary directory,
    never touching the working tree;
 2. applies the mutation: every pattern must occur exactly once in its file, otherwise the
    script stops, naming the mutation and the file (the code moved on: update the pattern);
-3. runs the tests that should catch it, against the copy (PYTHONPATH puts the copy's
+3. runs every test selection listed for it against the copy (PYTHONPATH puts the copy's
    src/ and reference_solver/ first; its templates/ and config/ are linked into the
    copied package so that importlib.resources reads the mutated ones);
-4. records which tests failed.
+4. records which tests of each selection failed.
 
-It prints a table mutation -> tests that failed, and exits non-zero if a mutation was not
-caught or a pattern no longer matches. Not part of the default test run (it runs each
-engine's tests once per mutation: about an hour of CPU on 2 cores).
+First the unmutated copy runs every selection: it must pass, or nothing a mutation
+"catches" would mean anything. A pytest that does not start (a usage error, a collection
+error, no test selected, no report) is an error of the script, never a catch. It prints a
+table mutation -> tests that failed, selection by selection, and exits non-zero if a
+mutation was not caught by any selection or a pattern no longer matches. Not part of the
+default test run (it runs each engine's tests once per mutation: about an hour of CPU on
+2 cores; the analysis mutations take seconds each).
 
     .venv/bin/python tests/mutation/run_mutations.py            # all mutations
     .venv/bin/python tests/mutation/run_mutations.py --check    # patterns only (seconds)
     .venv/bin/python tests/mutation/run_mutations.py --only ref_wall_stiffness_x2 lig_box_force_sign
-    .venv/bin/python tests/mutation/run_mutations.py --baseline # the unmutated copy must pass first
+    .venv/bin/python tests/mutation/run_mutations.py --layer analysis   # the analysis mutations only
 """
 
 from __future__ import annotations
@@ -48,6 +53,10 @@ LIGGGHTS = ["tests/test_liggghts.py", "-m", "engine"]
 YADE = ["tests/test_yade.py", "-m", "engine"]
 YADE_UNIT = ["tests/test_yade.py", "-m", "not engine"]
 AGREEMENT = ["tests/test_agreement.py"]
+# the analysis layer: synthetic traces and hand-made tables, no engine (seconds)
+ANALYSIS = ["tests/test_analysis.py"]
+METRICS = ["tests/test_metrics.py", "tests/test_envelope.py"]
+HYPOTHESES = ["tests/test_hypotheses.py", "-m", "not slow", "-k", "not target_plans"]  # no dry run
 
 
 @dataclass(frozen=True)
@@ -57,6 +66,10 @@ class Mutation:
     edits: tuple[tuple[str, str, str], ...]  # (file, exact old text, new text)
     tests: tuple[tuple[str, ...], ...]  # pytest argument lists, run one after the other
     notes: str = ""
+
+    @property
+    def layer(self) -> str:
+        return "analysis" if self.name.startswith(ANALYSIS_PREFIXES) else "engine"
 
 
 def m(name, what, edits, *tests, notes=""):
@@ -248,6 +261,188 @@ MUTATIONS = [
     ),
 ]
 
+# ---- the analysis layer (issue 31): the numbers every engine's runs are judged by ------------
+ANALYSIS_PREFIXES = ("metrics_", "envelope_", "calibration_", "aggregate_", "hyp_", "forced_")
+
+ANALYSIS_MUTATIONS = [
+    m(
+        "metrics_window_2_periods",
+        "metrics: the energy dissipated in the first 2 periods read as the first 3",
+        [
+            (
+                "src/damper_analysis/results/metrics.py",
+                '_value_at(t, tab["e_diss_total"].to_numpy(), 3 * T)',
+                '_value_at(t, tab["e_diss_total"].to_numpy(), 2 * T)',
+            )
+        ],
+        ANALYSIS,
+        METRICS,
+    ),
+    m(
+        "metrics_period_is_the_half_period",
+        "metrics: the period taken as the mean spacing of zero crossings (a half period)",
+        [
+            (
+                "src/damper_analysis/results/metrics.py",
+                "return float(2 * np.mean(np.diff(tc)))",
+                "return float(np.mean(np.diff(tc)))",
+            )
+        ],
+        ANALYSIS,
+        METRICS,
+    ),
+    m(
+        "envelope_crossing_linear",
+        "envelope: the crossing interpolated linearly in amplitude, not in log amplitude",
+        [
+            (
+                "src/damper_analysis/results/envelope.py",
+                "return float(t0 + math.log(a0 / limit) / math.log(a0 / a1) * (t1 - t0))",
+                "return float(t0 + (a0 - limit) / (a0 - a1) * (t1 - t0))",
+            )
+        ],
+        ANALYSIS,
+        METRICS,
+    ),
+    m(
+        "envelope_crossing_first_dip",
+        "envelope: the crossing after the first peak below the threshold, not for good",
+        [
+            (
+                "src/damper_analysis/results/envelope.py",
+                "    above = np.flatnonzero(ap >= limit)\n    last = above[-1]\n",
+                "    above = np.flatnonzero(ap >= limit)\n    last = int(np.argmax(ap < limit)) - 1 if np.any(ap < limit) else above[-1]\n",
+            )
+        ],
+        ANALYSIS,
+        METRICS,
+    ),
+    m(
+        "envelope_quadratic_loss",
+        "envelope: the two-regime fit by plain least squares (the robust soft-L1 loss dropped)",
+        [("src/damper_analysis/results/envelope.py", 'loss="soft_l1",', 'loss="linear",')],
+        ANALYSIS,
+        METRICS,
+    ),
+    m(
+        "calibration_absolute_tolerance",
+        "calibration: converged within an absolute tolerance (s), not a relative one",
+        [
+            (
+                "src/damper_analysis/studies/calibration.py",
+                "converged = best.finite and abs(best.mean - target) <= tolerance * target",
+                "converged = best.finite and abs(best.mean - target) <= tolerance",
+            )
+        ],
+        ANALYSIS,
+    ),
+    m(
+        "calibration_standard_error_not_over_n",
+        "calibration: the standard error of the mean not divided by n (the seeds' std)",
+        [
+            (
+                "src/damper_analysis/studies/calibration.py",
+                "return math.sqrt(sum((x - m) ** 2 for x in v) / (len(v) - 1) / len(v))",
+                "return math.sqrt(sum((x - m) ** 2 for x in v) / (len(v) - 1))",
+            )
+        ],
+        ANALYSIS,
+    ),
+    m(
+        "aggregate_std_over_n",
+        "aggregate: the decay time's seed spread with n, not n - 1 (population, not sample)",
+        [
+            (
+                "src/damper_analysis/studies/aggregate.py",
+                'row["decay_time_std"] = float(ok.std(ddof=1)) if len(ok) > 1 else math.nan',
+                'row["decay_time_std"] = float(ok.std()) if len(ok) > 1 else math.nan',
+            )
+        ],
+        ANALYSIS,
+    ),
+    m(
+        "aggregate_balance_mean",
+        "aggregate: a case's balance residual the mean over seeds, not the worst seed",
+        [
+            (
+                "src/damper_analysis/studies/aggregate.py",
+                'row["balance_residual_max"] = float(g["balance_residual_max"].max())',
+                'row["balance_residual_max"] = float(g["balance_residual_max"].mean())',
+            )
+        ],
+        ANALYSIS,
+    ),
+    m(
+        "hyp_any_faster_all",
+        "hypotheses: any_faster supported only when every sweep point is faster (all for any)",
+        [
+            (
+                "src/damper_analysis/studies/hypotheses.py",
+                'if any(v == "supported" for _, v, _ in results):',
+                'if all(v == "supported" for _, v, _ in results):',
+            )
+        ],
+        ANALYSIS,
+        HYPOTHESES,
+    ),
+    m(
+        "hyp_overall_any_supported",
+        "hypotheses: a set's overall verdict supported when any test is (any for all)",
+        [
+            (
+                "src/damper_analysis/studies/hypotheses.py",
+                '            overall = (\n                "refuted"\n                if "refuted" in states\n'
+                '                else ("supported" if all(v == "supported" for v in states) else "not resolved")',
+                '            overall = (\n                "refuted"\n                if "refuted" in states\n'
+                '                else ("supported" if any(v == "supported" for v in states) else "not resolved")',
+            )
+        ],
+        ANALYSIS,
+        HYPOTHESES,
+    ),
+    m(
+        "hyp_rms_log_swapped_paper_ratio",
+        "hypotheses: rms_log with the paper's ratio upside down (a swapped pair)",
+        [
+            (
+                "src/damper_analysis/studies/hypotheses.py",
+                "math.log(means[c] / means[fit]) - math.log(paper[c] / paper[fit])",
+                "math.log(means[c] / means[fit]) - math.log(paper[fit] / paper[c])",
+            )
+        ],
+        ANALYSIS,
+        HYPOTHESES,
+    ),
+    m(
+        "hyp_headline_any_study",
+        "hypotheses: the fit made the headline when any study (not every one) has half the spread",
+        [
+            (
+                "src/damper_analysis/studies/hypotheses.py",
+                "ok = ok and fit <= 0.5 * cross",
+                "ok = ok or fit <= 0.5 * cross",
+            )
+        ],
+        ANALYSIS,
+        HYPOTHESES,
+    ),
+    m(
+        "forced_reference_energy_without_half",
+        "forced: the loss factor's reference energy m (A omega)^2, the 1/2 missing",
+        [
+            (
+                "src/damper_analysis/results/forced.py",
+                "return 0.5 * self.fill_mass * (self.amplitude * self.omega) ** 2",
+                "return self.fill_mass * (self.amplitude * self.omega) ** 2",
+            )
+        ],
+        METRICS,
+        ["tests/test_forced.py", "-m", "not engine"],
+    ),
+]
+
+MUTATIONS = MUTATIONS + ANALYSIS_MUTATIONS
+
 
 # --- the copy ------------------------------------------------------------------------------
 
@@ -329,29 +524,34 @@ def check_patterns(mutations: list[Mutation]) -> None:
 # --- running the tests ---------------------------------------------------------------------
 
 
+class PytestDidNotRun(RuntimeError):
+    """pytest did not start, collect or report: an error of the check, never a catch."""
+
+
 def run_tests(copy: Path, selection: tuple[str, ...], tag: str) -> tuple[list[str], list[str], int, float]:
-    """(failed, skipped, passed count, seconds) of one pytest run in the copy."""
+    """(failed, skipped, passed count, seconds) of one pytest run in the copy; raises
+    PytestDidNotRun when pytest exits with anything but 0 (all passed) or 1 (some failed),
+    or writes no report, or selects no test."""
     report = copy / f"junit-{tag}.xml"
-    cmd = [str(PYTHON), "-m", "pytest", "-q", "-p", "no:cacheprovider", "--tb=no", f"--junitxml={report}", *selection]
+    log = copy / f"pytest-{tag}.log"
+    cmd = [str(PYTHON), "-m", "pytest", "-q", "-p", "no:cacheprovider", "-p", "no:xdist", "--tb=line",
+           f"--junitxml={report}", *selection]  # fmt: skip
     start = time.monotonic()
     # its own session, so that an interrupted check stops the engines it started too
-    proc = subprocess.Popen(
-        cmd,
-        cwd=copy,
-        env=environment(copy),
-        stdout=subprocess.DEVNULL,
-        stderr=subprocess.DEVNULL,
-        start_new_session=True,
-    )
-    try:
-        proc.wait()
-    except BaseException:
-        os.killpg(proc.pid, signal.SIGTERM)
-        raise
+    with open(log, "w") as out:
+        proc = subprocess.Popen(
+            cmd, cwd=copy, env=environment(copy), stdout=out, stderr=subprocess.STDOUT, start_new_session=True
+        )
+        try:
+            proc.wait()
+        except BaseException:
+            os.killpg(proc.pid, signal.SIGTERM)
+            raise
     seconds = time.monotonic() - start
+    tail = "\n".join(log.read_text(errors="replace").splitlines()[-15:])
+    if proc.returncode not in (0, 1) or not report.is_file():
+        raise PytestDidNotRun(f"pytest {' '.join(selection)}: exit {proc.returncode}, no verdict:\n{tail}")
     failed, skipped, passed = [], [], 0
-    if not report.is_file():
-        return [f"pytest did not run: {' '.join(selection)}"], [], 0, seconds
     for case in ET.parse(report).getroot().iter("testcase"):
         name = f"{Path(case.get('file') or case.get('classname', '').replace('.', '/')).stem}::{case.get('name')}"
         if case.find("failure") is not None or case.find("error") is not None:
@@ -360,34 +560,40 @@ def run_tests(copy: Path, selection: tuple[str, ...], tag: str) -> tuple[list[st
             skipped.append(name)
         else:
             passed += 1
+    if not (failed or skipped or passed):
+        raise PytestDidNotRun(f"pytest {' '.join(selection)} selected no test:\n{tail}")
     return failed, skipped, passed, seconds
 
 
-def run_mutation(mut: Mutation, workdir: Path, keep_going: bool) -> dict:
+def run_mutation(mut: Mutation, workdir: Path) -> dict:
+    """Every selection of the mutation on its mutated copy: {selection: failed tests}."""
     copy = workdir / mut.name
     copy.mkdir()
     make_copy(copy)
     check_isolation(copy)
     apply(copy, mut)
-    failed, skipped, passed, seconds = [], [], 0, 0.0
-    for i, selection in enumerate(mut.tests):
-        f, s, p, t = run_tests(copy, selection, f"{i}")
-        failed += f
-        skipped += s
-        passed += p
-        seconds += t
-        if failed and not keep_going:
-            break
-    shutil.rmtree(copy, ignore_errors=True)
-    return {"mutation": mut, "failed": failed, "skipped": skipped, "passed": passed, "seconds": seconds}
+    caught: dict[str, list[str]] = {}
+    skipped: list[str] = []
+    passed, seconds = 0, 0.0
+    try:
+        for i, selection in enumerate(mut.tests):
+            f, s, p, t = run_tests(copy, selection, f"{i}")
+            caught[" ".join(selection)] = f
+            skipped += s
+            passed += p
+            seconds += t
+    finally:
+        shutil.rmtree(copy, ignore_errors=True)
+    failed = sorted({name for names in caught.values() for name in names})
+    return {"mutation": mut, "caught": caught, "failed": failed, "skipped": skipped, "passed": passed,
+            "seconds": seconds}  # fmt: skip
 
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--check", action="store_true", help="only check that every pattern matches exactly once")
     ap.add_argument("--only", nargs="+", metavar="NAME", help="run these mutations only")
-    ap.add_argument("--baseline", action="store_true", help="first run every selection on the unmutated copy")
-    ap.add_argument("--keep-going", action="store_true", help="run every selection of a mutation, even once caught")
+    ap.add_argument("--layer", choices=["engine", "analysis"], help="run the mutations of one layer only")
     args = ap.parse_args(argv)
 
     mutations = MUTATIONS
@@ -396,6 +602,8 @@ def main(argv: list[str] | None = None) -> int:
         if unknown:
             raise SystemExit(f"unknown mutations {sorted(unknown)}; known: {[m.name for m in MUTATIONS]}")
         mutations = [m for m in MUTATIONS if m.name in args.only]
+    if args.layer:
+        mutations = [m for m in mutations if m.layer == args.layer]
     check_patterns(mutations)
     print(f"{len(mutations)} mutations, every pattern matches exactly once in {ROOT}")
     if args.check:
@@ -403,25 +611,30 @@ def main(argv: list[str] | None = None) -> int:
 
     with tempfile.TemporaryDirectory(prefix="mutations-") as tmp:
         workdir = Path(tmp)
-        if args.baseline:
-            clean = Mutation("baseline", "no mutation", (), tuple({t for m in mutations for t in m.tests}))
-            res = run_mutation(clean, workdir, keep_going=True)
-            print(f"baseline: {res['passed']} passed, {len(res['failed'])} failed in {res['seconds']:.0f} s")
-            if res["failed"]:
-                print("the unmutated tree fails: " + ", ".join(res["failed"]))
+        try:
+            # the unmutated copy must pass every selection the mutations use
+            selections = tuple(dict.fromkeys(t for m in mutations for t in m.tests))
+            clean = run_mutation(Mutation("baseline", "no mutation", (), selections), workdir)
+            print(f"baseline: {clean['passed']} passed, {len(clean['failed'])} failed in {clean['seconds']:.0f} s")
+            if clean["failed"]:
+                print("the unmutated tree fails: " + ", ".join(clean["failed"]))
                 return 1
-        rows = []
-        for mut in mutations:
-            res = run_mutation(mut, workdir, args.keep_going)
-            rows.append(res)
-            status = "CAUGHT" if res["failed"] else "MISSED"
-            print(f"{status:6s} {mut.name} ({res['seconds']:.0f} s): {', '.join(res['failed']) or '-'}", flush=True)
+            rows = []
+            for mut in mutations:
+                res = run_mutation(mut, workdir)
+                rows.append(res)
+                status = "CAUGHT" if res["failed"] else "MISSED"
+                print(f"{status:6s} {mut.name} ({res['seconds']:.0f} s): {', '.join(res['failed']) or '-'}", flush=True)
+        except PytestDidNotRun as err:
+            print(f"ERROR: {err}")
+            return 2
 
-    print("\n| mutation | what | tests that failed |\n|---|---|---|")
+    print("\n| mutation | what | selection | tests that failed |\n|---|---|---|---|")
     for r in rows:
         mut = r["mutation"]
-        caught = "<br>".join(r["failed"]) if r["failed"] else "**none: not caught**"
-        print(f"| `{mut.name}` | {mut.what} | {caught} |")
+        for i, (selection, failed) in enumerate(r["caught"].items()):
+            head = f"`{mut.name}` | {mut.what}" if i == 0 else " | "
+            print(f"| {head} | `{selection}` | {'<br>'.join(failed) if failed else 'none'} |")
     missed = [r["mutation"].name for r in rows if not r["failed"]]
     if missed:
         print(f"\nNOT CAUGHT: {', '.join(missed)}")
