@@ -60,9 +60,15 @@ def test_pair_formulas_two_equal_spheres():
         Impact(30.0, MU, 1.0, "floor")
 
 
-def rebound(engine: str, impact: Impact) -> oblique.Rebound:
+def rebound(engine: str, impact: Impact, friction: dict | None = None) -> oblique.Rebound:
+    """The rebound of `impact` on `engine`; `friction` ({particle_particle, particle_wall})
+    replaces the scene's friction coefficients of the run with friction."""
+
     def run(i: Impact, name: str):
-        scene = load_scene(SCENES / "single_drop.yaml", oblique.case_overrides(i, E, R))
+        over = oblique.case_overrides(i, E, R)
+        if friction is not None and i.friction > 0:
+            over["contact"]["friction"] = friction
+        scene = load_scene(SCENES / "single_drop.yaml", over)
         # on a sphere, also the particles' last state (post/, ParaView files) to check the
         # energies' reading: both spins equal and of one sense, momentum kept
         options = {"dump": True, "dump_interval": oblique.PAIR_DURATION} if i.target == "sphere" else {}
@@ -158,3 +164,25 @@ def test_partial_slip_pair_yade_differs_as_its_mappings_state():
     assert yade.target_tangential_speed / ref.target_tangential_speed - 1 == pytest.approx(-0.023, abs=0.003)
     assert yade.spin / ref.spin - 1 == pytest.approx(-0.017, abs=0.003)
     assert yade.tangential_speed / ref.tangential_speed - 1 == pytest.approx(0.004, abs=0.003)
+
+
+# Particle-particle and particle-wall friction apart (mu_pp = 0.15, mu_pw = 0.45): each
+# impact follows the formulas of its own pair's coefficient, on every engine, so an adapter
+# that swapped the two (or gave both one) fails here: the spins differ 3x.
+MU_APART = {"particle_particle": 0.15, "particle_wall": 0.45}
+
+
+@pytest.mark.engine
+@pytest.mark.parametrize("engine", ENGINES)
+def test_wall_and_pair_impacts_each_take_their_own_friction(engine):
+    """Grazing at 80 degrees on the wall (mu_pw) and on a free sphere (mu_pp): both gross
+    sliding (tan 80 = 5.7 > 3.5 mu (1 + e) = 3.0 and 1.0). Asked 1 %, as the single-mu
+    tests above (measured there 0.02-0.19 %); the swapped coefficient is 3x off."""
+    wall = Impact(80.0, MU_APART["particle_wall"], 1.0)
+    pair = Impact(80.0, MU_APART["particle_particle"], PAIR_SPEED, "sphere")
+    for impact in (wall, pair):
+        assert oblique.is_gross_sliding(impact, E)
+        got = rebound(engine, impact, friction=MU_APART)
+        want = oblique.gross_sliding_rebound(impact, E, R)
+        assert got.spin == pytest.approx(want.spin, rel=0.01), impact.target
+        assert got.tangential_speed == pytest.approx(want.tangential_speed, rel=0.01), impact.target
