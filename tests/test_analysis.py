@@ -193,15 +193,22 @@ def tiny_sets():
 
 
 def runs_of(means: dict[str, float], spread: float = 0.0, seeds: int = 4, study: str = "material") -> pd.DataFrame:
-    """One row per case x seed, T = mean (1 + spread * (seed - mean seed)): a known mean
-    and a known paired spread."""
+    """One row per case x seed, T = mean (1 + spread * u), u one of -1.5, -0.5, 0.5, 1.5
+    (mean 0) in an order of its own for each case: a known mean, and paired differences
+    with a known, non-zero spread."""
     rows = []
-    for case, m in means.items():
+    for k, (case, m) in enumerate(means.items()):
         for s in range(1, seeds + 1):
-            t = m * (1 + spread * (s - (seeds + 1) / 2))
+            u = (s + k) % seeds - (seeds - 1) / 2
+            t = m * (1 + spread * u)
             rows.append({"study": study, "case": case, "engine": "reference", "seed": s,
                          "crossing_time": t, "fit_decay_time": t, "knee_time": 0.3 * t})  # fmt: skip
     return pd.DataFrame(rows)
+
+
+def verdict_of(s, runs: pd.DataFrame, test) -> str:
+    """The verdict of one test of set `s` on `runs` (one engine), at the set's measure."""
+    return next(v for t, v, _ in H.set_verdicts(s, runs, {}, s.measure) if t == test)
 
 
 def test_rms_log_with_asymmetric_means(tiny_sets):
@@ -225,14 +232,15 @@ def test_any_faster_needs_one_resolved_point_and_refutes_only_when_all_are_slowe
     points = sorted(c for c in s.studies["material"].cases if c.startswith("resin_"))
     assert len(points) == 2
     a, b = points
-    # paired differences resolved by far (0.5 % spread): one point faster, the other slower
+    # paired differences resolved by far (0.5 % spread, Holm over the two): one point
+    # faster, the other slower
     one = runs_of({"steel": 1.0, a: 0.8, b: 1.3}, spread=0.005)
-    assert H.apply_test(test, one, s)[0] == "supported"
+    assert verdict_of(s, one, test) == "supported"
     both_slower = runs_of({"steel": 1.0, a: 1.2, b: 1.3}, spread=0.005)
-    assert H.apply_test(test, both_slower, s)[0] == "refuted"
-    # one slower, one within the noise: neither supported nor refuted
+    assert verdict_of(s, both_slower, test) == "refuted"
+    # one slower, one within the noise (the same mean): neither supported nor refuted
     unclear = runs_of({"steel": 1.0, a: 1.3, b: 1.0}, spread=0.005)
-    assert H.apply_test(test, unclear, s)[0] == "not resolved"
+    assert verdict_of(s, unclear, test) == "not resolved"
 
 
 def test_the_overall_verdict_is_refuted_by_any_test_and_supported_only_by_all(tiny_sets):
@@ -244,7 +252,7 @@ def test_the_overall_verdict_is_refuted_by_any_test_and_supported_only_by_all(ti
         runs = pd.concat([runs_of(number, 0.005, study="number"), runs_of(material, 0.005)])
         runs["set"] = "today"
         v = H.verdicts(tiny_sets, runs, {})
-        return v[(v["set"] == "today") & (v["test"] == "overall")]["verdict"].item()
+        return v[(v["set"] == "today") & (v["test"] == "overall") & v["own_measure"]]["verdict"].item()
 
     paper_material = tiny_sets.set("today").studies["material"].paper_order()
     fast, slow = paper_material
@@ -261,8 +269,9 @@ def test_the_headline_is_the_fit_only_where_its_spread_is_at_most_half_the_cross
             for i, f in enumerate(fits):
                 rows.append({"set": "today", "study": study, "case": f"c{i}", "crossing_spread": 0.2,
                              "fit_spread": f, "knee_spread": 0.3})  # fmt: skip
-        rows.append({"set": "other", "study": "a", "case": "c0", "crossing_spread": 0.2, "fit_spread": 1.0,
-                     "knee_spread": 0.3})  # fmt: skip  (another set: not read)
+        rows.append(
+            {"set": "other", "study": "a", "case": "c0", "crossing_spread": 0.2, "fit_spread": 1.0, "knee_spread": 0.3}
+        )  # fmt: skip  (another set: not read)
         return pd.DataFrame(rows)
 
     # medians 0.1 and 0.08 against 0.2: at most half in both studies

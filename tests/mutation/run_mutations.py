@@ -378,8 +378,8 @@ ANALYSIS_MUTATIONS = [
         [
             (
                 "src/damper_analysis/studies/hypotheses.py",
-                'if any(v == "supported" for _, v, _ in results):',
-                'if all(v == "supported" for _, v, _ in results):',
+                '    if "supported" in states:\n        return "supported", f"best {best.text()}"',
+                '    if all(v == "supported" for v in states):\n        return "supported", f"best {best.text()}"',
             )
         ],
         ANALYSIS,
@@ -391,10 +391,8 @@ ANALYSIS_MUTATIONS = [
         [
             (
                 "src/damper_analysis/studies/hypotheses.py",
-                '            overall = (\n                "refuted"\n                if "refuted" in states\n'
-                '                else ("supported" if all(v == "supported" for v in states) else "not resolved")',
-                '            overall = (\n                "refuted"\n                if "refuted" in states\n'
-                '                else ("supported" if any(v == "supported" for v in states) else "not resolved")',
+                'return "supported" if states and all(v == "supported" for v in states) else "not resolved"',
+                'return "supported" if states and any(v == "supported" for v in states) else "not resolved"',
             )
         ],
         ANALYSIS,
