@@ -23,7 +23,8 @@ from conftest import SCENES
 
 from damper_analysis.engines.liggghts.adapter import DATA, DECK, LiggghtsEngine
 from damper_analysis.engines.render import RenderError, comment_text, render_template
-from damper_analysis.engines.yade.adapter import SCRIPT, YadeEngine
+from damper_analysis.engines.yade.adapter import YadeEngine
+from damper_analysis.engines.yade.script import SCRIPT
 from damper_analysis.model.scene import SceneError, deep_merge, load_scene, scene_from_dict
 
 HOSTILE = [

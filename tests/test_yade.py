@@ -18,7 +18,10 @@ from conftest import SCENES
 
 from damper_analysis.engines import get_engine
 from damper_analysis.engines.base import EngineError
-from damper_analysis.engines.yade.adapter import FINAL, SCRIPT, YadeEngine, plane_contact_wall_material
+from damper_analysis.engines.yade.adapter import YadeEngine
+from damper_analysis.engines.yade.contact import plane_contact_wall_material
+from damper_analysis.engines.yade.reader import FINAL
+from damper_analysis.engines.yade.script import SCRIPT
 from damper_analysis.model.materials import library
 from damper_analysis.model.scene import load_scene
 from damper_analysis.results.trace import STORED, read_trace

@@ -201,7 +201,7 @@ MUTATIONS = [
         "YADE: negative tangential damping ratio betas",
         [
             (
-                "src/damper_analysis/engines/yade/adapter.py",
+                "src/damper_analysis/engines/yade/contact.py",
                 "    return damping_ratio(law_coefficient(e))\n",
                 "    return -damping_ratio(law_coefficient(e))\n",
             )
@@ -214,7 +214,7 @@ MUTATIONS = [
         "YADE: the effective wall material gives twice the sphere-on-plane stiffness",
         [
             (
-                "src/damper_analysis/engines/yade/adapter.py",
+                "src/damper_analysis/engines/yade/contact.py",
                 "    a = (cp + cw) / math.sqrt(2.0) - cp\n    b = (sp + sw) / math.sqrt(2.0) - sp\n",
                 "    a = (cp + cw) / (2 * math.sqrt(2.0)) - cp\n    b = (sp + sw) / (2 * math.sqrt(2.0)) - sp\n",
             )
@@ -227,9 +227,9 @@ MUTATIONS = [
         "YADE: Coulomb slip (frictionDissipation) left out of e_diss_total",
         [
             (
-                "src/damper_analysis/engines/yade/adapter.py",
-                'DISSIPATION = ["e_diss_damper", "e_diss_normal", "e_diss_tangential", "e_diss_friction", "e_diss_history"]',
-                'DISSIPATION = ["e_diss_damper", "e_diss_normal", "e_diss_tangential", "e_diss_history"]',
+                "src/damper_analysis/engines/yade/reader.py",
+                "    present = [c for c in MECHANISMS if c in table.columns]\n",
+                '    present = [c for c in MECHANISMS if c in table.columns and c != "e_diss_friction"]\n',
             )
         ],
         YADE,
@@ -240,7 +240,7 @@ MUTATIONS = [
         "YADE: betan from the unclipped law (LIGGGHTS'), ignoring that YADE clips the normal force",
         [
             (
-                "src/damper_analysis/engines/yade/adapter.py",
+                "src/damper_analysis/engines/yade/contact.py",
                 "    return damping_ratio(law_coefficient(e, clip=True))\n",
                 "    return damping_ratio(law_coefficient(e))\n",
             )

@@ -61,13 +61,23 @@ class EngineOptionError(ValueError):
 
 @dataclass(frozen=True)
 class Option:
-    """A run option of an engine: its name, type, default and what it does."""
+    """A run option of an engine: its name, type, default and what it does, and what the
+    command line makes of it (cli.py builds its engine flags from these).
+
+    `stage` "input": the option changes the engine's input files (`damper render` takes
+    it), "run": only how the engine runs (`damper run` only). `above`: numbers must be
+    greater than it; `minimum`: at least it. `value_of`: the bool option whose flag takes
+    this one as its optional value (`--dump [EVERY]` sets dump and dump_interval)."""
 
     name: str
     kind: type
     default: Any
     help: str
     minimum: float | None = None  # numbers: the smallest allowed value
+    above: float | None = None  # numbers: the value must exceed it
+    stage: str = "input"
+    unit: str = ""  # numbers: the unit the value is in ("s")
+    value_of: str | None = None
 
     def check(self, engine: str, value: Any) -> Any:
         if value is None:
@@ -82,14 +92,87 @@ class Option:
             raise EngineOptionError(f"{engine} option {self.name}: {value!r} is not a whole number")
         if self.minimum is not None and value < self.minimum:
             raise EngineOptionError(f"{engine} option {self.name}: {value!r} is below {self.minimum:g}")
+        if self.above is not None and not value > self.above:
+            raise EngineOptionError(f"{engine} option {self.name}: {value!r} must be above {self.above:g}")
         return self.kind(value)
 
 
-TIMEOUT = Option("timeout", float, None, "wall-clock limit of the engine process, s", minimum=0.0)
+TIMEOUT = Option("timeout", float, None, "wall-clock limit of the engine process, s", above=0.0, stage="run", unit="s")
 MAX_OVERLAP = Option("max_overlap", bool, False, "add the max_overlap_ratio column (looked for 10x per contact)")
 # ParaView files in post/ (results/paraview.py), every engine; nothing is written unless asked
 DUMP = Option("dump", bool, False, "ParaView files in post/ (particles .vtp, box .vtp, damper.pvd with the times)")
-DUMP_INTERVAL = Option("dump_interval", float, None, "seconds between ParaView frames (default: every row)", 0.0)
+DUMP_INTERVAL = Option(
+    "dump_interval",
+    float,
+    None,
+    "seconds between ParaView frames (default: every row)",
+    above=0.0,
+    unit="s",
+    value_of="dump",
+)
+
+
+# --- capabilities ------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class LawPart:
+    """One part of the contact law (LAMMPS GRANULAR's normal, tangential, rolling
+    sub-models) as an engine realizes it: the scene's variants it takes (model/scene.py
+    `Scene.law_parts`; "off" where the part can be switched off) and whether it integrates that
+    very law (`exact`) or another with the same limits (YADE's incremental tangential
+    spring: the history law's in gross sliding, not in partial slip)."""
+
+    variants: tuple[str, ...]
+    exact: bool = True
+    note: str = ""  # why another variant is not taken (said when a scene asks for one)
+
+
+@dataclass(frozen=True)
+class Capabilities:
+    """What an engine can do, declared once (as LAMMPS' granular sub-models declare what
+    they need and provide); studies, the command line and the workflow read these, never a
+    list of engine names.
+
+    label                how messages name the engine
+    effects              the scene effects (model/scene.py `Effects`) it models
+    law                  its contact-law parts (LawPart)
+    tallies_dissipation  every dissipation mechanism tallied on its own, so the energy
+                         balance is a real check (False: the contact dissipation is closed
+                         by the balance, which then checks only the box)
+    native_overlap       max_overlap_ratio in every trace (no run option needed)
+    in_process           runs inside this Python process (short runs can share a job)
+    """
+
+    label: str
+    effects: frozenset[str]
+    law: Mapping[str, LawPart]
+    tallies_dissipation: bool = True
+    native_overlap: bool = False
+    in_process: bool = False
+
+    def refusal(self, scene: Scene) -> str | None:
+        """What of the scene this engine cannot run (an effect it does not model, a contact
+        law variant it does not take), or None."""
+        for effect, on in scene.effects.model_dump().items():
+            if on and effect not in self.effects:
+                return f"does not model {effect.replace('_', ' ')} (effects.{effect}): switch it off"
+        for part, variant in scene.law_parts.items():
+            taken = self.law.get(part)
+            if variant != "off" and (taken is None or variant not in taken.variants):
+                why = f": {taken.note}" if taken is not None and taken.note else ""
+                return f"does not take contact.{part} {variant!r}{why}"
+        return None
+
+
+# The scene effects every Effects field names, and the Hertz-Mindlin law of LIGGGHTS 3.8
+# (model hertz, tangential history, rolling_friction cdt) that the reference implements too.
+EVERY_EFFECT = frozenset({"gravity", "friction", "rolling_resistance", "damper", "settling"})
+HERTZ_MINDLIN = {
+    "normal": LawPart(("hertz",)),
+    "tangential": LawPart(("mindlin", "off")),
+    "rolling": LawPart(("cdt", "off")),
+}
 
 
 # --- the plan of one run -------------------------------------------------------------------
@@ -120,6 +203,25 @@ class RunPlan:
     @property
     def settle_steps(self) -> int:
         return self.derived.settle_steps if self.scene.effects.settling else 0
+
+
+# Option max_overlap: the largest overlap is looked for every k steps, k giving at least
+# this many samples per (shortest) Hertz contact, so the peak of a half-sine pulse is
+# missed by at most 1 - cos(pi / 20) = 1.2 %. A look costs about a step on LIGGGHTS and
+# YADE (a contact pass), hence an option there, not the default.
+OVERLAP_SAMPLES_PER_CONTACT = 10
+
+
+def overlap_every(plan: RunPlan) -> int:
+    """Steps between looks for the largest overlap: OVERLAP_SAMPLES_PER_CONTACT per contact."""
+    d = plan.derived
+    return max(1, int(d.contact_time / (OVERLAP_SAMPLES_PER_CONTACT * d.timestep)))
+
+
+def dump_every(plan: RunPlan) -> int:
+    """Steps between ParaView frames (option dump_interval; default the row interval)."""
+    interval = plan.options.get("dump_interval")
+    return plan.output_every if interval is None else max(1, round(interval / plan.dt))
 
 
 def rows_with_last(steps: int, every: int) -> int:
@@ -265,6 +367,7 @@ class Engine(ABC):
     """One DEM engine behind the package's interface (see the module docstring)."""
 
     name: ClassVar[str]
+    capabilities: ClassVar[Capabilities]
     options: ClassVar[tuple[Option, ...]] = ()
     # files and folders the engine writes into a run directory (removed before a run)
     outputs: ClassVar[tuple[str, ...]] = ()
@@ -294,8 +397,26 @@ class Engine(ABC):
         return True
 
     def unsupported(self, scene: Scene) -> str | None:
-        """Why this engine cannot run a (valid) scene, or None: checked before anything is written."""
-        return None
+        """Why this engine cannot run a (valid) scene, or None: checked before anything is
+        written. From the declaration (Capabilities.refusal), naming the engines that can."""
+        why = self.capabilities.refusal(scene)
+        if why is None:
+            return None
+        from damper_analysis.engines import ENGINES, get_engine
+
+        able = [get_engine(n).capabilities for n in ENGINES]
+        others = [c.label for c in able if c.refusal(scene) is None]
+        return f"the {self.capabilities.label} adapter {why}" + (
+            f"; or run it on the {' or '.join(others)}" if others else ""
+        )
+
+    def cores(self, options: Mapping[str, Any]) -> int:
+        """Cores one run of the engine occupies with these options (its ranks or threads)."""
+        return 1
+
+    def ranks(self, options: Mapping[str, Any]) -> int:
+        """MPI processes of one run with these options (1: not an MPI run)."""
+        return 1
 
     # -- the shared parts
     def check_options(self, options: Mapping[str, Any]) -> dict[str, Any]:
@@ -350,7 +471,7 @@ class Engine(ABC):
 
     def check(self, trace: Trace, plan: RunPlan, log: Path) -> None:
         """What every finished run must show: the planned rows, finite values, no energy growth."""
-        label = {"reference": "reference solver", "liggghts": "LIGGGHTS", "yade": "YADE"}.get(self.name, self.name)
+        label = self.capabilities.label
         if len(trace.table) != plan.rows:
             raise EngineError(f"{label} wrote {len(trace.table)} output rows, expected {plan.rows}", log)
         values = trace.table.to_numpy(dtype=float)

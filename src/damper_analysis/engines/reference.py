@@ -17,17 +17,21 @@ from damper_analysis import GRAVITY, __version__
 from damper_analysis.engines.base import (
     DUMP,
     DUMP_INTERVAL,
+    EVERY_EFFECT,
+    HERTZ_MINDLIN,
     RUN_SCENE,
+    Capabilities,
     Engine,
     EngineError,
     Execution,
+    LawPart,
     Parsed,
     Progress,
     RunPlan,
 )
 from damper_analysis.model.contact_damping import scene_restitution
 from damper_analysis.model.contact_law import law_coefficient
-from damper_analysis.model.scene import Scene, dump_scene, required
+from damper_analysis.model.scene import dump_scene, required
 from damper_analysis.results.paraview import POST, Frame, frames_every, write_paraview
 
 LOG = "reference.log"
@@ -96,6 +100,20 @@ class ReferenceEngine(Engine):
     """The in-house solver, run in this process: its "input" is the recorded scene."""
 
     name = "reference"
+    capabilities = Capabilities(
+        label="reference solver",
+        effects=EVERY_EFFECT,
+        law={
+            **HERTZ_MINDLIN,
+            "tangential": LawPart(
+                ("mindlin", "off"),
+                note="its kernel for another law is not built yet (a part of the step's contact law)",
+            ),
+        },
+        tallies_dissipation=True,  # every mechanism's power integrated every step
+        native_overlap=True,  # max_overlap_ratio in every trace
+        in_process=True,
+    )
     # dump: the solver records the particles at every row; the frames are the rows nearest
     # each dump_interval (the solver has no other output times)
     options = (DUMP, DUMP_INTERVAL)
@@ -103,14 +121,6 @@ class ReferenceEngine(Engine):
 
     def version(self) -> str:
         return f"reference_solver (damper_analysis {__version__})"
-
-    def unsupported(self, scene: Scene) -> str | None:
-        if scene.contact.tangential != "mindlin":
-            return (
-                f"the reference solver's kernel for contact.tangential {scene.contact.tangential!r} is not built "
-                "yet (it comes as a part of the step's contact law)"
-            )
-        return None
 
     def write_inputs(self, plan: RunPlan, outdir: Path) -> Path:
         """The reference solver has no deck: the run's recorded scene is its whole input."""

@@ -450,6 +450,20 @@ class Scene(_Strict):
         )
 
     @property
+    def law_parts(self) -> dict[str, str]:
+        """The contact law the scene asks for, part by part (LAMMPS GRANULAR's sub-models):
+        normal Hertz with viscous damping; tangential `contact.tangential` (TANGENTIAL_LAWS;
+        "off" without friction); rolling the constant directional torque ("off" without
+        rolling resistance). Engines declare the variants they take (engines/base.py
+        `Capabilities.law`)."""
+        fx = self.effects
+        return {
+            "normal": "hertz",
+            "tangential": self.contact.tangential if fx.friction else "off",
+            "rolling": "cdt" if fx.rolling_resistance else "off",
+        }
+
+    @property
     def mass_ratio(self) -> float | None:
         m = self.container.mass
         return self.particles.total_mass / m if m else None

@@ -13,19 +13,26 @@ import re
 import shutil
 import subprocess
 import tempfile
+from collections.abc import Mapping
 from functools import cache
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pandas as pd
 
+from damper_analysis.engines import effects as registry
 from damper_analysis.engines.base import (
     DUMP,
     DUMP_INTERVAL,
+    EVERY_EFFECT,
+    HERTZ_MINDLIN,
     MAX_OVERLAP,
     TIMEOUT,
+    Capabilities,
     EngineError,
     Execution,
+    LawPart,
     Option,
     Parsed,
     RunPlan,
@@ -41,12 +48,10 @@ from damper_analysis.engines.liggghts.deck import (
     ROWS,
     write_deck,
 )
-from damper_analysis.engines.liggghts.effects import OVERLAP, PARTICLES_DUMP, POST, active
+from damper_analysis.engines.liggghts.effects import EFFECTS, OVERLAP, PARTICLES_DUMP, POST
 from damper_analysis.engines.liggghts.reader import build_trace, loop_seconds_per_step, read_particle_dump, warnings
-from damper_analysis.engines.liggghts.types import restitution_mapping
 from damper_analysis.engines.private_network import available, isolated
 from damper_analysis.engines.process import ProcessEngine, engine_environment
-from damper_analysis.model.scene import Scene
 from damper_analysis.results.paraview import Frame, write_paraview
 
 LOG = "liggghts.log"
@@ -96,18 +101,9 @@ def liggghts_version() -> str:
 
 
 def mappings(plan: RunPlan) -> dict:
-    """Every scene -> LIGGGHTS translation that is not one-to-one, for the sidecar."""
-    fx = plan.scene.effects
-    out = {
-        "restitution": restitution_mapping(plan.scene),
-        "contact_model": "model hertz tangential "
-        + ("history" if fx.friction else "no_history")
-        + (" rolling_friction cdt" if fx.rolling_resistance else ""),
-        "wall_contact": "same law as pairs; LIGGGHTS uses R* = r and m* = m for a wall",
-    }
-    for effect in active(plan):
-        out.update(effect.mapping(plan))
-    return out
+    """Every scene -> LIGGGHTS translation that is not one-to-one, for the sidecar: each
+    active effect's note (effects.py)."""
+    return registry.mappings(EFFECTS, plan)
 
 
 def paraview_frames(plan: RunPlan, outdir: Path, table: pd.DataFrame) -> Path:
@@ -123,11 +119,18 @@ def paraview_frames(plan: RunPlan, outdir: Path, table: pd.DataFrame) -> Path:
 
 class LiggghtsEngine(ProcessEngine):
     name = "liggghts"
+    capabilities = Capabilities(
+        label="LIGGGHTS",
+        effects=EVERY_EFFECT,
+        # model hertz, tangential history | no_history, rolling_friction cdt (effects.py LAW_PARTS)
+        law={**HERTZ_MINDLIN, "tangential": LawPart(("mindlin", "off"), note="it runs the Hertz-Mindlin law only")},
+        tallies_dissipation=False,  # the contact dissipation is closed by the balance (reader.py)
+    )
     executable = EXECUTABLE
     log_name = LOG
     error_markers = ERROR_MARKERS
     options = (
-        Option("mpi", int, 1, "MPI processes (mpirun -np N)", minimum=1),
+        Option("mpi", int, 1, "MPI processes (mpirun -np N)", minimum=1, stage="run"),
         DUMP,
         DUMP_INTERVAL,
         Option("static_mesh", bool, False, "diagnostic deck whose mesh does not follow the box (not physical)"),
@@ -135,14 +138,6 @@ class LiggghtsEngine(ProcessEngine):
         MAX_OVERLAP,
     )
     outputs = (DECK, DATA, MESH, ROWS, CONTACTS_PP, CONTACTS_PW, *CONTACTS_LAST.values(), FINAL, OVERLAP, LOG, POST)
-
-    def unsupported(self, scene: Scene) -> str | None:
-        if scene.contact.tangential != "mindlin":
-            return (
-                f"the LIGGGHTS adapter runs the Hertz-Mindlin tangential law only (contact.tangential "
-                f"{scene.contact.tangential!r}); use the reference engine"
-            )
-        return None
 
     def version(self) -> str:
         return liggghts_version()
@@ -152,6 +147,12 @@ class LiggghtsEngine(ProcessEngine):
 
     def write_inputs(self, plan: RunPlan, outdir: Path) -> Path:
         return write_deck(plan, outdir)
+
+    def cores(self, options: Mapping[str, Any]) -> int:
+        return self.ranks(options)
+
+    def ranks(self, options: Mapping[str, Any]) -> int:
+        return int(options.get("mpi") or 1)
 
     def command(self, plan: RunPlan) -> list[str]:
         """The LIGGGHTS command line; with N ranks, `mpirun -np N` on this node, in a network

@@ -1,12 +1,14 @@
-"""The LIGGGHTS deck of a run plan: the template context (the common keys, then each
-effect's own, see effects.py), and the files a run reads (deck, data file, mesh)."""
+"""The LIGGGHTS deck of a run plan: the template context (the common keys and each active
+effect's own, composed by engines/effects.py; effects.py), the deck's output rows, and the
+files a run reads (deck, data file, mesh)."""
 
 from __future__ import annotations
 
 from pathlib import Path
 
+from damper_analysis.engines import effects as registry
 from damper_analysis.engines.base import RunPlan
-from damper_analysis.engines.liggghts.effects import POST, active
+from damper_analysis.engines.liggghts.effects import EFFECTS, POST, contact_model, powers
 from damper_analysis.engines.liggghts.stl import write_box_stl
 from damper_analysis.engines.liggghts.types import (
     atom_types,
@@ -31,6 +33,18 @@ FINAL = "final_particles.dump"
 # Rayleigh time; at least 10 steps per Hertz contact).
 RAYLEIGH_FRACTION = 0.2
 HERTZ_FRACTION = 0.1
+# The deck's variables every row holds, whatever is on; each active effect's columns read
+# under their own name follow (effects.py), then its powers and their running means.
+ROW_VARIABLES = ("step_now", "t", "n_particles", "mesh_x", "box_v", "wall_fx", "e_part_kin", "e_part_rot")
+
+
+def row_names(plan: RunPlan) -> list[str]:
+    """The variables of the deck's rows file, in order (templates/liggghts/output.j2):
+    ROW_VARIABLES, the active effects' columns the deck writes by name, their per-step
+    powers, and the powers' running means a_* (a_step_now first, which checks them)."""
+    measured = [c.name for c in registry.columns(EFFECTS, plan) if c.read is None]
+    integrated = ["step_now", *powers(plan)]
+    return [*ROW_VARIABLES, *measured, *powers(plan), *("a_" + p for p in integrated)]
 
 
 def context(plan: RunPlan) -> dict:
@@ -78,11 +92,13 @@ def context(plan: RunPlan) -> dict:
         "check": {"nevery": 10 * out_every, "fraction_r": RAYLEIGH_FRACTION, "fraction_h": HERTZ_FRACTION},
         "contact_columns": 3 + (3 if fx.friction else 0) + 1,
         "static_mesh": plan.options["static_mesh"],
-        "dump": None,
-        "overlap": None,
+        "row_names": row_names(plan),
+        "integrated": ["step_now", *powers(plan)],
     }
-    for effect in active(plan):
-        ctx.update(effect.deck(plan))
+    ctx = registry.context(EFFECTS, plan, ctx)
+    ctx["contact_model"] = contact_model(ctx["law"])
+    for option in ("dump", "overlap"):  # run options: None when not asked for
+        ctx.setdefault(option, None)
     return ctx
 
 

@@ -1,31 +1,32 @@
-"""Each effect once, as LIGGGHTS sees it: when it is on, the deck keys its template piece
-(templates/liggghts/<piece>.j2) reads, the trace columns it provides (with where each
-comes from, for the sidecar's columns_doc, and how it is read from the deck's rows), and
-its mapping note (a scene -> LIGGGHTS translation that is not one-to-one).
+"""Each effect once, as LIGGGHTS sees it (the registry of engines/effects.py): when it
+is on, the deck keys its template piece (templates/liggghts/<piece>.j2) reads, the trace
+columns it provides (with where each comes from, for the sidecar's columns_doc, and how it
+is read from the deck's rows), the per-step powers the deck integrates for it, and its
+mapping note (a scene -> LIGGGHTS translation that is not one-to-one).
 
-`deck.context` and `reader.build_trace` compose the pieces that are on; an effect that
-is off adds no deck key, no column and no note.
+`deck.context`, `deck.row_names` and `reader.build_trace` compose the pieces that are on;
+an effect that is off adds no deck key, no row, no column and no note. A column read from
+the deck's row under its own name is a row the deck writes (templates/liggghts/output.j2).
 """
 
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 import pandas as pd
 
 from damper_analysis import GRAVITY
-from damper_analysis.engines.base import RunPlan
-from damper_analysis.engines.liggghts.types import pair_matrix
+from damper_analysis.engines import effects as registry
+from damper_analysis.engines.base import RunPlan, dump_every
+from damper_analysis.engines.base import overlap_every as base_overlap_every
+from damper_analysis.engines.effects import Column, Reader
+from damper_analysis.engines.liggghts.types import pair_matrix, restitution_mapping
 from damper_analysis.model.scene import PairValues, required
 
-# Option max_overlap: the largest overlap is looked for every k steps, k giving at least
-# this many samples per (shortest) Hertz contact: the peak of a half-sine pulse is then
-# missed by at most 1 - cos(pi / 20) = 1.2 %. Each look re-evaluates the contacts (about
-# 2/3 of a step's cost), hence an option, not the default.
-OVERLAP_SAMPLES_PER_CONTACT = 10
+# Option max_overlap (engines/base.py overlap_every): each look re-evaluates the contacts
+# (about 2/3 of a step's cost), hence an option, not the default.
 OVERLAP = "overlap_max.histo"
 POST = "post"
 PARTICLES_DUMP = "particles.dump"  # LIGGGHTS' text dump in post/, turned into ParaView files by the adapter
@@ -42,38 +43,18 @@ def time_integral(rows: pd.DataFrame, power: str, dt: float) -> np.ndarray:
     return out
 
 
-Reader = Callable[[pd.DataFrame, RunPlan], np.ndarray]
-
-
 @dataclass(frozen=True)
-class Column:
-    """A trace column an effect provides: its doc line and how it is read from the rows."""
+class Effect(registry.Effect):
+    """An effect of the LIGGGHTS deck: a registry Effect with the per-step powers its
+    piece defines, which output.j2 integrates (`powers`)."""
 
-    name: str
-    doc: str
-    read: Reader
-
-
-@dataclass(frozen=True)
-class Effect:
-    name: str
-    on: Callable[[RunPlan], bool]
-    deck: Callable[[RunPlan], dict] = lambda plan: {}
-    columns: tuple[Column, ...] = ()
-    mapping: Callable[[RunPlan], dict] = lambda plan: {}
-    powers: tuple[str, ...] = ()  # per-step powers the deck integrates (output.j2), for the doc
-    notes: dict = field(default_factory=dict)
-
-
-def _measured(name: str) -> Reader:
-    return lambda rows, plan: rows[name].to_numpy()
+    powers: tuple[str, ...] = ()
 
 
 def overlap_every(plan: RunPlan) -> int:
     """Steps between looks for the largest overlap: the largest divisor of the row interval
-    (fix ave/histo needs one) that still gives OVERLAP_SAMPLES_PER_CONTACT per contact."""
-    d, out_every = plan.derived, plan.output_every
-    target = max(1, int(d.contact_time / (OVERLAP_SAMPLES_PER_CONTACT * d.timestep)))
+    (fix ave/histo needs one) no larger than base.overlap_every (enough looks per contact)."""
+    target, out_every = base_overlap_every(plan), plan.output_every
     return max(k for k in range(1, min(target, out_every) + 1) if out_every % k == 0)
 
 
@@ -84,25 +65,20 @@ def _overlap_deck(plan: RunPlan) -> dict:
 
 
 def _dump_deck(plan: RunPlan) -> dict:
-    interval = plan.options.get("dump_interval")
-    every = plan.output_every if interval is None else max(1, round(interval / plan.dt))
-    return {"dump": {"every": every, "file": f"{POST}/{PARTICLES_DUMP}"}}
+    return {"dump": {"every": dump_every(plan), "file": f"{POST}/{PARTICLES_DUMP}"}}
 
 
 def _free_box_deck(plan: RunPlan) -> dict:
     c, ex = plan.scene.container, plan.scene.container.excitation
-    box = {"motion": "free", "ghost_id": plan.packing.n + 1, "mass": c.mass, "stiffness": c.stiffness, "v0": ex.v0}
-    if plan.scene.effects.damper:
-        box["damper"] = c.damper
-    return {"box": box}
+    return {
+        "box": {"motion": "free", "ghost_id": plan.packing.n + 1, "mass": c.mass, "stiffness": c.stiffness, "v0": ex.v0}
+    }
 
 
 def _drive_deck(plan: RunPlan) -> dict:
-    """The driving force's keys, added to the free box's (box.drive)."""
+    """The driving force's keys, beside the free box's (box.drive)."""
     force, frequency = required(plan.scene.drive, "container.excitation (kind 'force')")
-    box = dict(_free_box_deck(plan)["box"])
-    box["drive"] = {"force": force, "omega": 2 * math.pi * frequency}
-    return {"box": box}
+    return {"box": {"drive": {"force": force, "omega": 2 * math.pi * frequency}}}
 
 
 def _drive_mapping(plan: RunPlan) -> dict:
@@ -129,6 +105,23 @@ def _pair_deck(plan: RunPlan, values: PairValues | None, field: str) -> list[lis
     """The per-type-pair matrix of a contact coefficient (`field`) whose effect is on."""
     given = required(values, field)
     return pair_matrix(plan.scene, given.particle_particle, given.particle_wall)
+
+
+def contact_model(law: dict) -> str:
+    """The granular model of `pair_style gran` and `fix wall/gran` from the law's parts
+    (normal, tangential, rolling: each the keyword of its LIGGGHTS sub-model; rolling only
+    when that part is on)."""
+    rolling = f" rolling_friction {law['rolling']}" if "rolling" in law else ""
+    return f"model {law['normal']} tangential {law['tangential']}{rolling}"
+
+
+def _contact_mapping(plan: RunPlan) -> dict:
+    law = registry.context([e for e in EFFECTS if e.name in LAW_PARTS], plan)["law"]
+    return {
+        "restitution": restitution_mapping(plan.scene),
+        "contact_model": contact_model(law),
+        "wall_contact": "same law as pairs; LIGGGHTS uses R* = r and m* = m for a wall",
+    }
 
 
 def _friction_mapping(plan: RunPlan) -> dict:
@@ -164,7 +157,25 @@ def max_overlap_doc(plan: RunPlan) -> str:
     )
 
 
+def _integral(power: str) -> Reader:
+    return lambda rows, plan: time_integral(rows, power, plan.dt)
+
+
+def _mesh_x(rows: pd.DataFrame, plan: RunPlan) -> np.ndarray:
+    return rows["mesh_x"].to_numpy()
+
+
+# The contact law's parts (LAMMPS GRANULAR's normal / tangential / rolling sub-models):
+# the effects that give `law.<part>`, one of them on per part (rolling: none when off).
+LAW_PARTS = ("contact", "friction", "frictionless", "rolling")
+
 EFFECTS: tuple[Effect, ...] = (
+    Effect(
+        "contact",
+        on=lambda p: True,
+        context=lambda p: {"law": {"normal": "hertz"}},
+        mapping=_contact_mapping,
+    ),
     Effect(
         "box_force",
         on=lambda p: True,
@@ -180,38 +191,40 @@ EFFECTS: tuple[Effect, ...] = (
     Effect(
         "gravity",
         on=lambda p: p.scene.effects.gravity,
-        deck=lambda p: {"gravity": GRAVITY},
-        columns=(Column("e_part_pot", "measured: sum of m g z", _measured("e_part_pot")),),
+        context=lambda p: {"gravity": GRAVITY},
+        columns=(Column("e_part_pot", "measured: sum of m g z"),),
     ),
     Effect(
         "friction",
         on=lambda p: p.scene.effects.friction,
-        deck=lambda p: {"friction": _pair_deck(p, p.scene.contact.friction, "contact.friction")},
+        context=lambda p: {
+            "friction": _pair_deck(p, p.scene.contact.friction, "contact.friction"),
+            "law": {"tangential": "history"},
+        },
     ),
     Effect(
         "frictionless",
         on=lambda p: not p.scene.effects.friction,
-        deck=lambda p: {"zero_friction": pair_matrix(p.scene, 0.0, 0.0)},
+        context=lambda p: {"zero_friction": pair_matrix(p.scene, 0.0, 0.0), "law": {"tangential": "no_history"}},
         mapping=_friction_mapping,
     ),
     Effect(
         "rolling",
         on=lambda p: p.scene.effects.rolling_resistance,
-        deck=lambda p: {
-            "rolling_friction": _pair_deck(p, p.scene.contact.rolling_friction, "contact.rolling_friction")
+        context=lambda p: {
+            "rolling_friction": _pair_deck(p, p.scene.contact.rolling_friction, "contact.rolling_friction"),
+            "law": {"rolling": "cdt"},
         },
     ),
-    Effect("settling", on=lambda p: p.scene.effects.settling, deck=lambda p: {"settle_steps": p.settle_steps}),
+    Effect("settling", on=lambda p: p.scene.effects.settling, context=lambda p: {"settle_steps": p.settle_steps}),
     Effect(
         "box_free",
         on=lambda p: p.scene.box_motion == "free",
-        deck=_free_box_deck,
+        context=_free_box_deck,
         columns=(
-            Column(
-                "box_x", "the ghost atom's position (checks.mesh_follows_box_max_error: the mesh's)", _measured("box_x")
-            ),
-            Column("e_box_kin", "measured: 1/2 M V^2 of the ghost atom", _measured("e_box_kin")),
-            Column("e_spring", "measured: 1/2 k X^2", _measured("e_spring")),
+            Column("box_x", "the ghost atom's position (checks.mesh_follows_box_max_error: the mesh's)"),
+            Column("e_box_kin", "measured: 1/2 M V^2 of the ghost atom"),
+            Column("e_spring", "measured: 1/2 k X^2"),
         ),
         mapping=_free_box_mapping,
         powers=("p_box",),
@@ -219,24 +232,19 @@ EFFECTS: tuple[Effect, ...] = (
     Effect(
         "damper",
         on=lambda p: p.scene.effects.damper,
-        columns=(
-            Column(
-                "e_diss_damper",
-                "integral of C V^2 over every step",
-                lambda rows, p: time_integral(rows, "p_damper", p.dt),
-            ),
-        ),
+        context=lambda p: {"box": {"damper": p.scene.container.damper}},
+        columns=(Column("e_diss_damper", "integral of C V^2 over every step", _integral("p_damper")),),
         powers=("p_damper",),
     ),
     Effect(
         "drive",
         on=lambda p: p.scene.drive is not None,
-        deck=_drive_deck,
+        context=_drive_deck,
         columns=(
             Column(
                 "e_input",
                 "integral of F0 sin(omega t) V_box over every step (the driving force's work on the box)",
-                lambda rows, p: time_integral(rows, "p_input", p.dt),
+                _integral("p_input"),
             ),
         ),
         mapping=_drive_mapping,
@@ -245,14 +253,10 @@ EFFECTS: tuple[Effect, ...] = (
     Effect(
         "box_harmonic",
         on=lambda p: p.scene.box_motion == "harmonic",
-        deck=_harmonic_box_deck,
+        context=_harmonic_box_deck,
         columns=(
-            Column("box_x", "the mesh position", _measured("mesh_x")),
-            Column(
-                "e_input",
-                "integral of F_wall,x V_box over every step",
-                lambda rows, p: time_integral(rows, "p_input", p.dt),
-            ),
+            Column("box_x", "the mesh position", _mesh_x),
+            Column("e_input", "integral of F_wall,x V_box over every step", _integral("p_input")),
         ),
         mapping=_harmonic_mapping,
         powers=("p_input",),
@@ -260,14 +264,26 @@ EFFECTS: tuple[Effect, ...] = (
     Effect(
         "box_fixed",
         on=lambda p: p.scene.box_motion == "fixed",
-        deck=lambda p: {"box": {"motion": "fixed"}},
-        columns=(Column("box_x", "the mesh position", _measured("mesh_x")),),
+        context=lambda p: {"box": {"motion": "fixed"}},
+        columns=(Column("box_x", "the mesh position", _mesh_x),),
     ),
-    Effect("max_overlap", on=lambda p: bool(p.options["max_overlap"]), deck=_overlap_deck),
-    Effect("dump", on=lambda p: bool(p.options["dump"]), deck=_dump_deck),
+    Effect("max_overlap", on=lambda p: bool(p.options["max_overlap"]), context=_overlap_deck),
+    Effect("dump", on=lambda p: bool(p.options["dump"]), context=_dump_deck),
 )
 
 
 def active(plan: RunPlan) -> list[Effect]:
-    """The effects (and run options) of a plan that are on, in a fixed order."""
+    """The effects (and run options) of a plan that are on, in the registry's order."""
     return [e for e in EFFECTS if e.on(plan)]
+
+
+def powers(plan: RunPlan) -> list[str]:
+    """The per-step powers the deck integrates (output.j2), in the registry's order; a
+    power two effects both define is a RegistryError."""
+    out: list[str] = []
+    for e in active(plan):
+        for p in e.powers:
+            if p in out:
+                raise registry.RegistryError(f"power {p} is defined by two effects (the second: {e.name!r})")
+            out.append(p)
+    return out

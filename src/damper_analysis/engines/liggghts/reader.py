@@ -32,9 +32,10 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from damper_analysis.engines import effects as registry
 from damper_analysis.engines.base import EngineError, RunPlan
 from damper_analysis.engines.liggghts.deck import CONTACTS_LAST, CONTACTS_PP, CONTACTS_PW, FINAL, ROWS
-from damper_analysis.engines.liggghts.effects import OVERLAP, active, max_overlap_doc, time_integral
+from damper_analysis.engines.liggghts.effects import EFFECTS, OVERLAP, max_overlap_doc, time_integral
 from damper_analysis.model.contact_law import pair
 from damper_analysis.model.packing import Packing
 from damper_analysis.model.scene import Scene
@@ -215,10 +216,9 @@ def build_trace(plan: RunPlan, outdir: Path, log: Path) -> tuple[pd.DataFrame, d
         "e_part_rot": "measured (compute erotate/sphere)",
         "e_contact": "from the contact overlaps/shear dumped at each row (Hertz normal + tangential spring)",
     }
-    for effect in active(plan):
-        for col in effect.columns:
-            table[col.name] = col.read(rows, plan)
-            doc[col.name] = col.doc
+    for col in registry.columns(EFFECTS, plan):
+        table[col.name] = col.value(rows, plan)
+    doc.update(registry.columns_doc(EFFECTS, plan))
     if plan.options["max_overlap"]:
         # delta over the smallest radius: exact for one size, an upper bound otherwise
         # (min(r_i, r_j) >= the smallest); the row's own dump (exact pair radii) as well,
