@@ -19,11 +19,12 @@ import traceback
 from collections.abc import Callable
 from pathlib import Path
 from types import FrameType
-from typing import TYPE_CHECKING, NoReturn, TypeVar
+from typing import TYPE_CHECKING, Any, NoReturn, TypeVar
 
 from damper_analysis import __version__
 
 if TYPE_CHECKING:
+    from damper_analysis.engines.base import Option
     from damper_analysis.model.scene import Scene
     from damper_analysis.results.trace import Trace
 
@@ -98,8 +99,6 @@ def _checked_value(parse: Callable[[str], N], kind: str, ok: Callable[[N], bool]
 _threshold = _checked_value(
     float, "a number", lambda v: math.isfinite(v) and 0 < v < 1, "a fraction of the initial amplitude in (0, 1)"
 )
-_positive_int = _checked_value(int, "an integer", lambda v: v >= 1, ">= 1")
-_seconds = _checked_value(float, "a number of seconds", lambda v: math.isfinite(v) and v > 0, "a number of seconds > 0")
 
 
 def _output_folder(path: str, scene: str | None = None, engine: str | None = None) -> Path:
@@ -130,22 +129,84 @@ def _output_folder(path: str, scene: str | None = None, engine: str | None = Non
     return out
 
 
+def _declared_options() -> dict[str, tuple[Option, list[str]]]:
+    """Every run option any engine declares (Engine.options), by name, with the engines
+    that take it, in engines.ENGINES order."""
+    from damper_analysis.engines import ENGINES, get_engine
+
+    out: dict[str, tuple[Option, list[str]]] = {}
+    for name in ENGINES:
+        engine = get_engine(name)
+        for option in engine.options:
+            out.setdefault(option.name, (option, []))[1].append(engine.capabilities.label)
+    return out
+
+
+def _option_value(option: Option) -> Callable[[str], Any]:
+    """The argparse `type` of a number option: its kind, within its declared bounds."""
+    unit = " of seconds" if option.unit == "s" else ""
+    kind = "an integer" if option.kind is int else f"a number{unit}"
+    if option.above is not None:
+        return _checked_value(
+            option.kind,
+            kind,
+            lambda v: math.isfinite(v) and v > option.above,
+            f"{kind} > {option.above:g}",
+        )
+    if option.minimum is not None:
+        return _checked_value(
+            option.kind, kind, lambda v: math.isfinite(v) and v >= option.minimum, f">= {option.minimum:g}"
+        )
+    return _checked_value(option.kind, kind, math.isfinite, "finite")
+
+
+def _engine_flags(sp: argparse.ArgumentParser, stages: tuple[str, ...]) -> None:
+    """A flag for every declared run option of these stages (Option.stage): `--name`, its
+    help naming the engines that take it; a bool option whose value another option is
+    (Option.value_of) takes it as its optional argument (`--dump [EVERY]`)."""
+    declared = _declared_options()
+    for name, (option, takers) in declared.items():
+        if option.value_of is not None or option.stage not in stages:
+            continue
+        flag, who = "--" + name.replace("_", "-"), ", ".join(takers)
+        partner = next((o for o, _ in declared.values() if o.value_of == name), None)
+        if option.kind is bool and partner is not None:
+            sp.add_argument(
+                flag,
+                nargs="?",
+                const=True,
+                type=_option_value(partner),
+                metavar="EVERY",
+                help=f"{who}: {option.help}; EVERY: {partner.help}",
+            )
+        elif option.kind is bool:
+            sp.add_argument(flag, action="store_true", help=f"{who}: {option.help}")
+        else:
+            metavar = "S" if option.unit == "s" else ("N" if option.kind is int else "X")
+            sp.add_argument(flag, type=_option_value(option), metavar=metavar, help=f"{who}: {option.help}")
+
+
 def _engine_options(args: argparse.Namespace) -> dict:
-    """The engine options the command line asks for (checked against the engine later)."""
-    options = {}
-    if getattr(args, "mpi", None) is not None:
-        options["mpi"] = args.mpi
-    if getattr(args, "threads", None) is not None:
-        options["threads"] = args.threads
-    if getattr(args, "timeout", None) is not None:
-        options["timeout"] = args.timeout
-    if getattr(args, "max_overlap", False) and args.engine != "reference":  # the reference always has it
-        options["max_overlap"] = True
-    dump = getattr(args, "dump", None)
-    if dump is not None:
-        options["dump"] = True
-        if dump is not True:
-            options["dump_interval"] = dump
+    """The engine options the command line asks for (checked against the engine later):
+    every declared option given, none that the engine has natively (max_overlap on an
+    engine whose traces always hold the column)."""
+    from damper_analysis.engines import get_engine
+
+    native = get_engine(args.engine).capabilities.native_overlap
+    options: dict[str, Any] = {}
+    for name, (option, _) in _declared_options().items():
+        value = getattr(args, name, None)
+        if option.value_of is not None or value is None or value is False:
+            continue
+        if name == "max_overlap" and native:
+            continue
+        partner = next((o for o, _ in _declared_options().values() if o.value_of == name), None)
+        if partner is not None:
+            options[name] = True
+            if value is not True:
+                options[partner.name] = value
+        else:
+            options[name] = value
     return options
 
 
@@ -225,7 +286,6 @@ def cmd_render(args: argparse.Namespace) -> int:
 
     scene = _load(args)
     options = _engine_options(args)
-    options.pop("timeout", None)
     validate(scene, args.engine, options)
     out = _output_folder(args.output, args.scene, args.engine)
     path = get_engine(args.engine).render(scene, out, **options)
@@ -438,21 +498,10 @@ def parser() -> argparse.ArgumentParser:
         scene_args(sp)
         sp.add_argument("--engine", "-e", required=True, choices=list(ENGINES))
         sp.add_argument("--output", "-o", required=True, help="run directory")
-        sp.add_argument(
-            "--max-overlap", action="store_true", help="LIGGGHTS, YADE: the max_overlap_ratio column (slower)"
-        )
-        sp.add_argument(
-            "--dump",
-            nargs="?",
-            const=True,
-            type=_seconds,
-            metavar="EVERY",
-            help="ParaView files in post/ (damper.pvd with the times), every EVERY s (default: every output row)",
-        )
+        # the engines' run options (Engine.options): those that change the inputs on both,
+        # those that only change how the engine runs on `run`
+        _engine_flags(sp, ("input", "run") if name == "run" else ("input",))
         if name == "run":
-            sp.add_argument("--mpi", type=_positive_int, default=None, help="LIGGGHTS: run under mpirun -np N")
-            sp.add_argument("--threads", type=_positive_int, default=None, help="YADE: -j N threads")
-            sp.add_argument("--timeout", type=_seconds, default=None, help="LIGGGHTS, YADE: stop the engine after S s")
             sp.add_argument("--quiet", "-q", action="store_true", help="no progress line")
             json_arg(sp)
         sp.set_defaults(func=func)

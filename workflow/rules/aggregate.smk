@@ -77,6 +77,7 @@ rule summary:
     params:
         info=study_info(),
         engines=ENGINES,
+        reference=REFERENCE,
     script:
         "../scripts/summary.py"
 

@@ -236,14 +236,13 @@ def engine_options(wildcards):
 
 
 def engine_threads(wildcards):
-    """Cores a run occupies: LIGGGHTS' MPI ranks or YADE's threads, else one."""
-    opts = engine_options(wildcards)
-    return int(opts.get("mpi") or opts.get("threads") or 1)
+    """Cores a run occupies with its options (Engine.cores: LIGGGHTS' ranks, YADE's threads)."""
+    return get_engine(wildcards.engine).cores(engine_options(wildcards))
 
 
 def mpi_tasks(wildcards):
-    opts = engine_options(wildcards)
-    return int(opts.get("mpi") or 1)
+    """MPI processes of a run (Engine.ranks: 1 unless the engine runs under mpirun)."""
+    return get_engine(wildcards.engine).ranks(engine_options(wildcards))
 
 
 def cpus_per_task(wildcards):

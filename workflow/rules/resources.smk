@@ -42,14 +42,15 @@ REFERENCE_GROUP = "reference_runs"
 
 
 def run_group(wildcards):
-    """Reference runs (serial, seconds to minutes each) go into group `reference_runs`
-    when the profile bundles it (`group-components: {reference_runs: n}`, n > 1, as
-    profiles/slurm does; a group of one is a job of its own anyway, and local runs and
-    dry runs then plan every run as before). LIGGGHTS and YADE runs are never grouped
-    (an MPI run must own its allocation)."""
+    """Runs of an in-process engine (Capabilities.in_process: the reference, serial,
+    seconds to minutes each) go into group `reference_runs` when the profile bundles it
+    (`group-components: {reference_runs: n}`, n > 1, as profiles/slurm does; a group of
+    one is a job of its own anyway, and local runs and dry runs then plan every run as
+    before). LIGGGHTS and YADE runs are never grouped (an MPI run must own its allocation)."""
     settings = getattr(workflow, "group_settings", None)
     bundled = settings is not None and settings.group_components.get(REFERENCE_GROUP, 1) > 1
-    return REFERENCE_GROUP if bundled and wildcards.engine == "reference" else None
+    in_process = get_engine(wildcards.engine).capabilities.in_process
+    return REFERENCE_GROUP if bundled and in_process else None
 
 
 def calibration_scene(wildcards, input):

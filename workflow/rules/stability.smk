@@ -17,6 +17,11 @@ STAB_RUNS = stability_study.runs(list(STAB_CASES.values()), STAB.get("engines", 
 STAB_RUN = "results/stability/{case}/{engine}"
 
 
+def native_overlap(engine):
+    """Whether the engine's traces always hold max_overlap_ratio (Capabilities.native_overlap)."""
+    return get_engine(engine).capabilities.native_overlap
+
+
 rule run_stability_case:
     output:
         trace=f"{STAB_RUN}/trace.csv",
@@ -30,7 +35,8 @@ rule run_stability_case:
         case="|".join(STAB_CASES) or "(?!)",
         engine="|".join(STAB.get("engines", [])) or "(?!)",
     # cluster resources as run_case's (common.smk "Cluster resources"), from the full
-    # scene; LIGGGHTS' and YADE's max_overlap looks cost up to a step each: twice the time
+    # scene; an engine without a native max_overlap_ratio (Capabilities.native_overlap:
+    # LIGGGHTS, YADE) looks for it at up to a step's cost each: twice the time
     group:
         run_group
     conda:
@@ -40,7 +46,7 @@ rule run_stability_case:
         tasks=slurm_tasks,
         cpus_per_task=cpus_per_task,
         mpi=mpi_launcher,
-        runtime=lambda w, attempt: (1 if w.engine == "reference" else 2)
+        runtime=lambda w, attempt: (1 if native_overlap(w.engine) else 2)
         * cluster_resources.run_minutes(STAB_CASES[w.case].scene(ci=False), w.engine, attempt, ranks=mpi_tasks(w)),
         mem_mb=lambda w, attempt: cluster_resources.run_mem_mb(
             STAB_CASES[w.case].scene(ci=False), w.engine, attempt, ranks=mpi_tasks(w)
@@ -50,7 +56,7 @@ rule run_stability_case:
         # the resolved scene's digest: a run reruns when its own scene changes, not when
         # another case or a tolerance is edited in the study file
         scene_hash=lambda w: STAB_CASES[w.case].scene(ci=False).digest(),
-        options=lambda w: {**engine_options(w), **({} if w.engine == "reference" else {"max_overlap": True})},
+        options=lambda w: {**engine_options(w), **({} if native_overlap(w.engine) else {"max_overlap": True})},
         rundir=lambda w, output: os.path.dirname(output.trace),
     script:
         "../scripts/stability_run.py"

@@ -10,7 +10,8 @@ properties:
     minItems: 1
   engines:
     type: array
-    items: {type: string, enum: [reference, liggghts, yade]}
+    description: engines by name (damper_analysis.engines.ENGINES; studies/pipeline.py checks the names)
+    items: {type: string}
     minItems: 1
     uniqueItems: true
   skip_unavailable_engines:
@@ -25,11 +26,7 @@ properties:
   engine_seeds:
     type: object
     description: an engine runs only the first N of `seeds` (a slow engine on fewer seeds); default {}, every engine on every seed
-    properties:
-      reference: {type: integer, minimum: 1}
-      liggghts: {type: integer, minimum: 1}
-      yade: {type: integer, minimum: 1}
-    additionalProperties: false
+    additionalProperties: {type: integer, minimum: 1}
     default: {}
   overrides:
     type: object
@@ -37,18 +34,8 @@ properties:
     default: {}
   engine_options:
     type: object
-    description: keyword options of each engine adapter's run()
-    properties:
-      reference: {type: object}
-      liggghts:
-        type: object
-        properties:
-          mpi: {type: integer, minimum: 1}
-      yade:
-        type: object
-        properties:
-          threads: {type: integer, minimum: 1}
-    additionalProperties: false
+    description: keyword options of each engine adapter's run(), checked against its Engine.options when planning
+    additionalProperties: {type: object}
     default: {}
   metrics:
     type: object
@@ -69,7 +56,7 @@ properties:
     additionalProperties: false
     properties:
       enabled: {type: boolean}
-      engine: {type: string, enum: [reference, liggghts, yade]}
+      engine: {type: string}
       parameter: {type: string, description: dotted scene key of the one fitted parameter}
       bracket:
         type: array
@@ -93,14 +80,13 @@ properties:
     type: object
     additionalProperties: false
     properties:
-      reference: {type: string, enum: [reference, liggghts, yade]}
+      reference: {type: string}
       z: {type: number, exclusiveMinimum: 0}
       floor: {type: number, minimum: 0}
       energy_floor: {type: number, minimum: 0}
       known_differences:
         type: object
         description: per engine, "study/case" -> the measured cause of a difference (shown where the case disagrees)
-        propertyNames: {enum: [reference, liggghts, yade]}
         additionalProperties:
           type: object
           propertyNames: {pattern: "^[A-Za-z0-9_.-]+/[A-Za-z0-9_.-]+$"}

@@ -15,7 +15,7 @@ with logged(sm):
         tr = pd.DataFrame()
     summary = summary_table(cases, agree, tr)
     summary.to_csv(sm.output.summary, index=False)
-    t2 = table2(summary, sm.params.info, sm.params.engines)
+    t2 = table2(summary, sm.params.info, sm.params.engines, sm.params.reference)
     t2.to_csv(sm.output.table2, index=False)
     with open(sm.output.table2_html, "w") as f:
         f.write(table2_html(t2, sm.params.engines))

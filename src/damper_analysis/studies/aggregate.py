@@ -275,9 +275,10 @@ def summary_table(cases: pd.DataFrame, agreement: pd.DataFrame, trend: pd.DataFr
     return out[[c for c in first if c in out] + [c for c in out.columns if c not in first]]
 
 
-def table2(summary: pd.DataFrame, info: dict, engines: list[str]) -> pd.DataFrame:
-    """The paper's Table 2 side by side with each engine's mean and spread over seeds, and
-    whether the study's rank order matches the paper's (per engine)."""
+def table2(summary: pd.DataFrame, info: dict, engines: list[str], reference: str) -> pd.DataFrame:
+    """The paper's Table 2 side by side with each engine's mean and spread over seeds,
+    whether it agrees with the `reference` engine's, and whether the study's rank order
+    matches the paper's (per engine)."""
     rows = []
     for study, s in info.items():
         for case, c in s["cases"].items():
@@ -296,7 +297,7 @@ def table2(summary: pd.DataFrame, info: dict, engines: list[str]) -> pd.DataFram
                 row[f"{e}_mean"] = r["decay_time_mean"]
                 row[f"{e}_std"] = r["decay_time_std"]
                 row[f"{e}_decayed"] = f"{int(r['n_decayed'])}/{int(r['n_seeds'])}"
-                if e != "reference" and "agrees_with_reference" in r:
+                if e != reference and "agrees_with_reference" in r:
                     row[f"{e}_agrees"] = bool(r["agrees_with_reference"])
                 if "trend_matches_paper" in r:
                     row[f"{e}_trend_matches"] = r["trend_matches_paper"]

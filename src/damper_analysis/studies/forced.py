@@ -36,6 +36,7 @@ import numpy as np
 import pandas as pd
 
 from damper_analysis import GRAVITY
+from damper_analysis.engines import ENGINES
 from damper_analysis.model.derived import natural_frequency, steady_amplitude, steady_phase
 from damper_analysis.model.scene import Scene, required
 from damper_analysis.model.yamlio import load_mapping
@@ -43,7 +44,6 @@ from damper_analysis.results.forced import amplitude_reduction
 from damper_analysis.results.metrics import read_metrics
 from damper_analysis.studies.tables import SEED_KEY, case_scene, compose, value_label
 
-ENGINES = ("reference", "liggghts", "yade")
 KEYS = {
     "base_scene", "description", "assumptions", "engines", "seeds", "engine_seeds", "overrides",
     "frequencies", "gamma", "cycles", "rows_per_cycle", "resonance", "engine_frequencies",

@@ -55,6 +55,7 @@ from dataclasses import dataclass
 
 import pandas as pd
 
+from damper_analysis.engines import get_engine
 from damper_analysis.results.trace import Trace
 
 # Case names: `a<angle>f<mu>`, e.g. a70f0.3 (70 degrees from the normal, mu = 0.3), on the
@@ -196,14 +197,17 @@ def rebound_table(
     radius: float,
     gross_tolerance: float,
     partial_tolerance: float,
-    measured_only: tuple[str, ...] = ("yade",),
+    measured_only: tuple[str, ...] | None = None,
 ) -> pd.DataFrame:
     """One row per impact with friction and engine: the rebound (on a sphere also the
     target's tangential speed), and its relative error against the gross-sliding formulas
     (gross sliding) or the reference engine's rebound (partial slip), with the verdict
     against the tolerance of its regime (on the largest error of the row). In partial slip
-    an engine of `measured_only` (YADE: an incremental tangential spring, not the
-    reference's history law) gets its difference measured and no verdict."""
+    an engine of `measured_only` (default: those whose tangential law is not the exact
+    history law, Capabilities.law: YADE's incremental spring) gets its difference measured
+    and no verdict."""
+    if measured_only is None:
+        measured_only = tuple(e for e in engines if not get_engine(e).capabilities.law["tangential"].exact)
     rows = []
     for impact in impacts:
         gross = is_gross_sliding(impact, restitution)

@@ -8,11 +8,33 @@ from __future__ import annotations
 from collections.abc import Mapping
 from typing import Any
 
+from damper_analysis.engines import ENGINES
 from damper_analysis.studies.tables import Study
 
 
 class PipelineConfigError(ValueError):
     """A config whose parts do not fit together; the message names the key and the value."""
+
+
+def check_engine_names(config: Mapping[str, Any]) -> None:
+    """Every engine the config names is a registered one (engines.ENGINES): in `engines`,
+    `accuracy.engines`, the keys of `engine_seeds`, `engine_options` and
+    `crosscheck.known_differences`,
+    `calibration.engine` and `crosscheck.reference`."""
+    cal, cross = config.get("calibration") or {}, config.get("crosscheck") or {}
+    named = [(f"engines[{i}]", e) for i, e in enumerate(config.get("engines") or [])]
+    named += [(f"accuracy.engines[{i}]", e) for i, e in enumerate((config.get("accuracy") or {}).get("engines") or [])]
+    for key, block in (
+        ("engine_seeds", config.get("engine_seeds")),
+        ("engine_options", config.get("engine_options")),
+        ("crosscheck.known_differences", cross.get("known_differences")),
+    ):
+        named += [(f"{key}.{e}", e) for e in block or {}]
+    named += [("calibration.engine", cal["engine"])] if cal.get("engine") else []
+    named += [("crosscheck.reference", cross["reference"])] if cross.get("reference") else []
+    for key, engine in named:
+        if engine not in ENGINES:
+            raise PipelineConfigError(f"{key}: {engine!r} is not an engine; allowed: {', '.join(ENGINES)}")
 
 
 def check_engines(config: Mapping[str, Any], engines: list[str]) -> None:
@@ -53,6 +75,7 @@ def check_config(
     config: Mapping[str, Any], engines: list[str], studies: Mapping[str, Study], accuracy: Mapping[str, Study]
 ) -> None:
     """Every cross-check; raises PipelineConfigError naming the first problem."""
+    check_engine_names(config)
     check_engines(config, engines)
     check_calibration(config)
     check_accuracy(config, studies, accuracy)

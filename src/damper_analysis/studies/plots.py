@@ -22,12 +22,18 @@ if TYPE_CHECKING:
 
     from damper_analysis.studies.hypotheses import HypothesisStudy
 
-ENGINE_COLORS = {"reference": "tab:blue", "liggghts": "tab:orange", "yade": "tab:green"}
 PAPER_SIM, PAPER_MEAS = "black", "0.55"
 
 
 def _color(engine: str) -> str:
-    return ENGINE_COLORS.get(engine, "tab:purple")
+    """Each registered engine its Tableau colour, in engines.ENGINES order (reference
+    blue, LIGGGHTS orange, YADE green); any other purple."""
+    from matplotlib.colors import TABLEAU_COLORS
+
+    from damper_analysis.engines import ENGINES
+
+    names = list(ENGINES)
+    return list(TABLEAU_COLORS)[names.index(engine)] if engine in names else "tab:purple"
 
 
 def _save(fig: Figure, out: str | Path) -> None:

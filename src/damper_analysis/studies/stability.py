@@ -16,12 +16,12 @@ from pathlib import Path
 import numpy as np
 import yaml
 
+from damper_analysis.engines import ENGINES, get_engine
 from damper_analysis.model.packaged import config_path
 from damper_analysis.model.scene import Scene, deep_merge, load_scene
 from damper_analysis.results.trace import Trace
 
 STUDY = config_path("studies", "stability.yaml")
-ENGINES = ("reference", "liggghts", "yade")
 PER_ENGINE_KEYS = ("max_overlap_ratio", "balance_tolerance", "ci")
 
 
@@ -34,7 +34,7 @@ class StabilityCase:
     ci_overrides: dict
     max_overlap_ratio: float
     balance_tolerance: float
-    engines: tuple[str, ...] = field(default=ENGINES)
+    engines: tuple[str, ...] = field(default=tuple(ENGINES))
     per_engine: dict = field(default_factory=dict)
 
     def scene(self, ci: bool = True, engine: str | None = None) -> Scene:
@@ -85,21 +85,19 @@ def load_cases(path: Path = STUDY) -> list[StabilityCase]:
                 ci_overrides=c.get("ci", d["ci"]),
                 max_overlap_ratio=c.get("max_overlap_ratio", d["max_overlap_ratio"]),
                 balance_tolerance=c.get("balance_tolerance", d["balance_tolerance"]),
-                engines=tuple(c.get("engines", ENGINES)),
+                engines=tuple(c.get("engines", list(ENGINES))),
                 per_engine=_per_engine(name, d.get("per_engine", {}), c.get("per_engine", {})),
             )
         )
     return out
 
 
-# Engines whose contact dissipation is closed from the balance itself (LIGGGHTS reports
-# none): their residual is zero or the box's own coupling balance, and proves nothing.
-BALANCE_CLOSED = ("liggghts",)
-
-
 def balance_checked(engine: str) -> bool:
-    """Whether an engine's energy-balance residual is a check (it tallies dissipation itself)."""
-    return engine not in BALANCE_CLOSED
+    """Whether an engine's energy-balance residual is a check: it tallies every dissipation
+    mechanism itself (Capabilities.tallies_dissipation). An engine whose contact
+    dissipation is closed from the balance (LIGGGHTS reports none) has a residual that is
+    zero or the box's own coupling balance, and proves nothing."""
+    return get_engine(engine).capabilities.tallies_dissipation
 
 
 def _scale(trace: Trace) -> float:

@@ -37,14 +37,15 @@ def memory_limit_mb() -> float:
     return os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES") / 2**20
 
 
-def memory_estimate_mb(scene: Scene, engine: str | None = None, ranks: int = 1) -> float:
-    """Estimated peak memory of one run, MB (the cheapest engine's without an engine)."""
+def memory_estimate_mb(scene: Scene, engine: str | None = None, options: dict | None = None) -> float:
+    """Estimated peak memory of one run with these options, MB (the cheapest engine's
+    without an engine)."""
     engines = [engine] if engine else list(ENGINES)
-    return min(run_mem_mb(scene, e, ranks=ranks if e == "liggghts" else 1) for e in engines)
+    return min(run_mem_mb(scene, e, ranks=get_engine(e).ranks(options or {})) for e in engines)
 
 
-def check_memory(scene: Scene, engine: str | None = None, ranks: int = 1) -> None:
-    need, limit = memory_estimate_mb(scene, engine, ranks), memory_limit_mb()
+def check_memory(scene: Scene, engine: str | None = None, options: dict | None = None) -> None:
+    need, limit = memory_estimate_mb(scene, engine, options), memory_limit_mb()
     if need > limit:
         who = f"on {engine}" if engine else "on any engine"
         raise SceneError(
@@ -66,5 +67,5 @@ def validate(scene: Scene, engine: str | None = None, options: dict | None = Non
         if why:
             raise SceneError(why)
     d = stable_derived(scene)  # arithmetic only (the packing's room is counted, not built)
-    check_memory(scene, engine, int(options.get("mpi") or 1))
+    check_memory(scene, engine, options)
     return d
