@@ -24,7 +24,6 @@ import pandas as pd
 import yaml
 
 from damper_analysis.engines import get_engine
-from damper_analysis.model.contact_damping import scene_restitution
 from damper_analysis.model.derived import stable_derived
 from damper_analysis.model.packaged import config_path
 from damper_analysis.model.scene import load_scene
@@ -57,7 +56,7 @@ def run_setting(material: str) -> tuple[float, float, float, dict]:
     if scale is not None:
         base = softened(base, scale)
     d = stable_derived(base)
-    e = scene_restitution(base).particle_wall
+    e = base.achieved_restitution.particle_wall
     return d.timestep, d.max_impact_speed, e, {SOFTENING: scale}
 
 

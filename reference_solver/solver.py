@@ -14,6 +14,10 @@ from . import kernels as K
 from .problem import Problem
 
 MAX_INITIAL_OVERLAP = 0.05  # delta / r allowed at the start
+# The energy-growth guard: a run stops once the energy outside the contacts exceeds E(0) +
+# work input by more than this fraction of max(|E(0)|, |work input|) (see `simulate`);
+# damper_analysis applies the same guard to every engine's trace (engines/base.py).
+ENERGY_GROWTH_TOLERANCE = 0.01
 # Verlet-list skin, as a fraction of the largest diameter (LIGGGHTS' neighbor skin).  It
 # sets only the cost (more candidate pairs against fewer rebuilds), not the result: the
 # list holds every pair that can touch before the next rebuild.
@@ -349,7 +353,8 @@ def simulate(p: Problem, progress=None) -> Result:
             parts["vel"].append(vel.copy())
             parts["omega"].append(omega.copy())
         # energy-growth guard: the energy outside the contacts (kinetic, rotational,
-        # gravitational, box, spring) may never exceed E(0) + work input (+1 %).  Not the
+        # gravitational, box, spring) may never exceed E(0) + work input (+1 %,
+        # ENERGY_GROWTH_TOLERANCE).  Not the
         # stored energy: a row sampled inside a contact holds velocity Verlet's O(dt^2)
         # energy error there, bounded by what the contact stores.
         e_mech = sum(
@@ -359,10 +364,11 @@ def simulate(p: Problem, progress=None) -> Result:
         w_in = col.get("e_input", 0.0)
         if e0 is None:
             e0 = e_mech
-        elif e_outside > e0 + w_in + 1e-2 * max(abs(e0), abs(w_in)):
+        elif e_outside > e0 + w_in + ENERGY_GROWTH_TOLERANCE * max(abs(e0), abs(w_in)):
             raise InstabilityError(
                 f"energy growth at t={col['t']:.6g} s: the energy outside the contacts, {e_outside:.6g} J, "
-                f"exceeds E(0) + work input = {e0 + w_in:.6g} J by more than 1 %; dt={dt} is too large"
+                f"exceeds E(0) + work input = {e0 + w_in:.6g} J by more than {ENERGY_GROWTH_TOLERANCE:.0%}; "
+                f"dt={dt} is too large"
             )
 
     record()

@@ -13,7 +13,7 @@ import pytest
 import yaml
 
 from damper_analysis import cli
-from damper_analysis.engines import ENGINES, get_engine
+from damper_analysis.engines import ENGINES, get_engine, unsupported
 from damper_analysis.engines.base import EVERY_EFFECT, Capabilities, LawPart
 from damper_analysis.model.scene import Effects, load_scene
 from damper_analysis.studies import stability
@@ -39,7 +39,7 @@ def test_every_engine_declares_its_capabilities_over_the_scene_effects_and_law_p
 
 def test_a_scene_is_refused_from_the_declaration_naming_the_engines_that_can_run_it():
     scene = load_scene(BASELINE, ROLLING)
-    why = get_engine("yade").unsupported(scene)
+    why = unsupported("yade", scene)
     assert why is not None and "rolling resistance (effects.rolling_resistance)" in why
     assert "reference solver or LIGGGHTS" in why
     assert get_engine("reference").unsupported(scene) is None and get_engine("liggghts").unsupported(scene) is None

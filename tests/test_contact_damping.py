@@ -19,7 +19,6 @@ from damper_analysis.engines import get_engine
 from damper_analysis.model.contact_damping import (
     NO_REBOUND,
     damping_constant_for,
-    damping_restitution,
     reduced_damping,
     restitution_of,
 )
@@ -104,7 +103,7 @@ def test_only_a_one_material_one_size_fill_takes_a_damping_constant():
 
 def test_softening_keeps_the_restitution_of_the_real_moduli():
     scene = scene_from_dict(collision_scene("lead", 0.004))
-    real = damping_restitution(scene)
+    real = scene.damping_restitution()
     soft = softened(scene, 0.1)
     assert soft.contact.damping_constant is None
     assert soft.contact.restitution.particle_particle == pytest.approx(real["particle_particle"], abs=1e-15)
@@ -156,7 +155,7 @@ def test_binary_collisions_achieve_the_closed_form_restitution(tmp_path, engine,
     if not INSTALLED[engine]:
         pytest.skip(f"{engine} is not installed")
     scene = scene_from_dict(collision_scene(material, diameter))
-    expected = damping_restitution(scene)
+    expected = scene.damping_restitution()
     assert 0.3 < expected["particle_particle"] < expected["particle_wall"] < 0.96
     trace = get_engine(engine).run(scene, tmp_path)
     e_pp, e_pw = achieved(trace, scene)

@@ -19,10 +19,11 @@ import pandas as pd
 import pytest
 
 from damper_analysis.engines import EngineError, get_engine
-from damper_analysis.engines.base import ENERGY_GROWTH_TOLERANCE, energy_growth
+from damper_analysis.engines.base import energy_growth
 from damper_analysis.model.derived import stable_derived
 from damper_analysis.model.scene import scene_from_dict
 from damper_analysis.results.trace import Trace
+from reference_solver.solver import ENERGY_GROWTH_TOLERANCE
 
 IMPACT = {
     "name": "elastic_impact",

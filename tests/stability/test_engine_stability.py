@@ -28,12 +28,13 @@ import pandas as pd
 import pytest
 
 from damper_analysis.engines import EngineError
-from damper_analysis.engines.base import ENERGY_GROWTH_TOLERANCE, energy_growth
+from damper_analysis.engines.base import energy_growth
 from damper_analysis.model.derived import stable_derived
 from damper_analysis.model.scene import deep_merge, load_scene
 from damper_analysis.results.trace import SIDECAR, TABLE, Trace
 from damper_analysis.runner import run_scene
 from damper_analysis.studies.stability import balance_checked, load_cases, relative_residual, violations
+from reference_solver.solver import ENERGY_GROWTH_TOLERANCE
 
 CASES = load_cases()
 ENGINES = ("liggghts", "yade")

@@ -5,6 +5,7 @@ from __future__ import annotations
 from importlib import import_module
 
 from damper_analysis.engines.base import Engine, EngineError, EngineOptionError
+from damper_analysis.model.scene import Scene
 
 ENGINES = {
     "reference": ("damper_analysis.engines.reference", "ReferenceEngine"),
@@ -23,10 +24,29 @@ def get_engine(name: str) -> Engine:
     return getattr(import_module(module), cls)()
 
 
+def unsupported(name: str, scene: Scene) -> str | None:
+    """Why engine `name` cannot run a (valid) scene (Engine.unsupported), naming the
+    registered engines that can; None if it can."""
+    why = get_engine(name).unsupported(scene)
+    if why is None:
+        return None
+    able = [get_engine(n).capabilities.label for n in ENGINES if get_engine(n).unsupported(scene) is None]
+    return why + (f"; or run it on the {' or '.join(able)}" if able else "")
+
+
 def check_options(name: str, options: dict) -> dict:
     """The engine's options with their defaults; EngineOptionError for an option it does
     not take or a value it cannot use (Engine.check_options), before anything is written."""
     return get_engine(name).check_options(options)
 
 
-__all__ = ["ENGINES", "Engine", "EngineError", "EngineOptionError", "OptionError", "check_options", "get_engine"]
+__all__ = [
+    "ENGINES",
+    "Engine",
+    "EngineError",
+    "EngineOptionError",
+    "OptionError",
+    "check_options",
+    "get_engine",
+    "unsupported",
+]

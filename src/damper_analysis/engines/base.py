@@ -309,9 +309,7 @@ def sidecar(
     scene = plan.scene
     mappings = dict(parsed.mappings)
     if scene.contact.damping_constant is not None:
-        from damper_analysis.model.contact_damping import damping_mapping
-
-        mappings["contact_damping"] = damping_mapping(scene)
+        mappings["contact_damping"] = scene.damping_mapping()
     return {
         "engine": engine,
         "engine_version": version,
@@ -332,30 +330,33 @@ def sidecar(
 
 # --- checks every run must pass ------------------------------------------------------------
 
+
 # A run that blew up but finished shows it as energy outside the contacts (kinetic,
 # gravitational, box) above what the run held at the release plus what was put in
-# (Trace.excess_outside_contacts). The stored energy itself is not the test: sampled
-# inside a contact it exceeds E(0) in a stable run (an elastic impact at 0.2 of the
-# critical step: +0.7 % on LIGGGHTS and the reference, velocity Verlet's O(dt^2) error;
-# +16 % on YADE, whose velocities lag the positions by half a step), by at most the
-# energy the contact holds. 1 % is the reference solver's own guard, and 2.5x the largest
-# change an elastic Hertz impact makes at 0.2 of its critical step (0.4 %, either sign).
-ENERGY_GROWTH_TOLERANCE = 0.01
+# (Trace.excess_outside_contacts), not as stored energy, which a row sampled inside a
+# contact holds above E(0) in a stable run too (README.md "Hard cases": what was measured).
+# The tolerance is the reference solver's own guard, one home.
+def energy_growth_tolerance() -> float:
+    """The energy-growth guard's tolerance, a fraction (the reference solver's, one home)."""
+    from reference_solver.solver import ENERGY_GROWTH_TOLERANCE  # here: numba loads with it
+
+    return ENERGY_GROWTH_TOLERANCE
 
 
 def energy_growth(trace: Trace) -> str | None:
     """Where the energy outside the contacts first exceeds E(0) + work input by more than
-    ENERGY_GROWTH_TOLERANCE of max(|E(0)|, |work input|), as a message; None if it never does."""
+    energy_growth_tolerance() of max(|E(0)|, |work input|), as a message; None if it never does."""
+    tolerance = energy_growth_tolerance()
     e, work = trace.mechanical_energy(), trace.work_input()
     scale = max(abs(e[0]), float(abs(work).max()))
-    over = trace.excess_outside_contacts() > ENERGY_GROWTH_TOLERANCE * scale
+    over = trace.excess_outside_contacts() > tolerance * scale
     if not over.any():
         return None
     k = int(over.argmax())
     outside = e[k] - (trace.table["e_contact"].iloc[k] if trace.has("e_contact") else 0.0)
     return (
         f"energy growth at t = {trace.table['t'].iloc[k]:.6g} s: the energy outside the contacts, {outside:.6g} J, "
-        f"exceeds E(0) + work input = {e[0] + work[k]:.6g} J by more than {ENERGY_GROWTH_TOLERANCE:.0%}; "
+        f"exceeds E(0) + work input = {e[0] + work[k]:.6g} J by more than {tolerance:.0%}; "
         f"dt = {trace.meta.get('dt', float('nan')):.3g} s is too large"
     )
 
@@ -398,17 +399,10 @@ class Engine(ABC):
 
     def unsupported(self, scene: Scene) -> str | None:
         """Why this engine cannot run a (valid) scene, or None: checked before anything is
-        written. From the declaration (Capabilities.refusal), naming the engines that can."""
+        written. From the declaration (Capabilities.refusal); engines.unsupported also
+        names the engines that can."""
         why = self.capabilities.refusal(scene)
-        if why is None:
-            return None
-        from damper_analysis.engines import ENGINES, get_engine
-
-        able = [get_engine(n).capabilities for n in ENGINES]
-        others = [c.label for c in able if c.refusal(scene) is None]
-        return f"the {self.capabilities.label} adapter {why}" + (
-            f"; or run it on the {' or '.join(others)}" if others else ""
-        )
+        return None if why is None else f"the {self.capabilities.label} adapter {why}"
 
     def cores(self, options: Mapping[str, Any]) -> int:
         """Cores one run of the engine occupies with these options (its ranks or threads)."""

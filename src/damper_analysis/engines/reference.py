@@ -29,7 +29,6 @@ from damper_analysis.engines.base import (
     Progress,
     RunPlan,
 )
-from damper_analysis.model.contact_damping import scene_restitution
 from damper_analysis.model.contact_law import law_coefficient
 from damper_analysis.model.scene import dump_scene, required
 from damper_analysis.results.paraview import POST, Frame, frames_every, write_paraview
@@ -48,7 +47,7 @@ def problem(plan: RunPlan) -> tuple[reference_solver.Problem, dict]:
     mats = [g.material for g in scene.particles.groups]
     per = lambda attr: np.array([getattr(mats[i], attr) for i in pk.group], dtype=float)
     c, ex, fx, ct = scene.container, scene.container.excitation, scene.effects, scene.contact
-    rest = scene_restitution(scene)
+    rest = scene.achieved_restitution
     e_pp = law_coefficient(rest.particle_particle)
     e_pw = law_coefficient(rest.particle_wall)
     mappings = {

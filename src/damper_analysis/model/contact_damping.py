@@ -35,12 +35,9 @@ engines do not take yet; such a scene is refused.
 from __future__ import annotations
 
 import math
-from typing import TYPE_CHECKING
 
 from damper_analysis.model.contact_law import Pair, hertz_constant, law_beta, pair, restitution_of_beta
-
-if TYPE_CHECKING:  # the scene module imports this one (lazily) to validate a scene
-    from damper_analysis.model.scene import Restitution, Scene
+from damper_analysis.model.materials import Material
 
 # c_n / sqrt(m* k_n) at and beyond which a collision does not rebound.
 NO_REBOUND = math.sqrt(5.0)
@@ -64,39 +61,28 @@ def damping_constant_for(e: float, p: Pair) -> float:
     return NO_REBOUND * abs(law_beta(e)) * math.sqrt(p.m * hertz_constant(p))
 
 
-def fill_pairs(scene: Scene) -> dict[str, Pair]:
-    """The two contact types of a one-material, one-diameter fill (particle-particle and
-    particle-wall); a SceneError-worthy ValueError for any other fill."""
-    groups = scene.particles.groups
-    g = groups[0]
-    if len(groups) != 1 or g.diameter is None:
-        raise ValueError(
-            "contact.damping_constant needs a fill of one material and one diameter (got "
-            f"{len(groups)} group(s){'' if g.diameter is not None else ', a size distribution'}): "
-            "a restitution per pair of materials and sizes is not taken by the engines yet; "
-            "give contact.restitution instead"
-        )
-    r = g.diameter / 2
+def fill_pairs(material: Material, diameter: float, wall: Material) -> dict[str, Pair]:
+    """The two contact types of a fill of one material and one diameter: particle-particle
+    and particle-wall (model/scene.py `Scene.damping_pairs` checks the fill is one)."""
+    r = diameter / 2
     return {
-        "particle_particle": pair("particle-particle", g.material, r, g.material, r),
-        "particle_wall": pair("particle-wall", g.material, r, scene.container.wall_material),
+        "particle_particle": pair("particle-particle", material, r, material, r),
+        "particle_wall": pair("particle-wall", material, r, wall),
     }
 
 
-def damping_restitution(scene: Scene) -> dict[str, float]:
-    """{particle_particle, particle_wall: achieved restitution} of the scene's damping
-    constant, refusing a contact type at or beyond the no-rebound limit (the numbers in
-    the message)."""
-    c_n = float(scene.contact.damping_constant or 0.0)
+def damping_restitution(c_n: float, pairs: dict[str, Pair], fill: str) -> dict[str, float]:
+    """{particle_particle, particle_wall: achieved restitution} of the damping constant c_n
+    on these contact types, refusing (ValueError) a type at or beyond the no-rebound limit,
+    the numbers in the message (`fill`: how the message names the spheres)."""
     out = {}
-    for key, p in fill_pairs(scene).items():
+    for key, p in pairs.items():
         c = reduced_damping(c_n, p)
         if c >= NO_REBOUND:
-            largest = min(NO_REBOUND * math.sqrt(q.m * hertz_constant(q)) for q in fill_pairs(scene).values())
-            g = scene.particles.groups[0]
+            largest = min(NO_REBOUND * math.sqrt(q.m * hertz_constant(q)) for q in pairs.values())
             raise ValueError(
                 f"contact.damping_constant {c_n:g} N s/m^1.25 gives the {key.replace('_', '-')} contacts of "
-                f"{g.material.name} spheres of {g.mean_diameter * 1e3:g} mm c_n / sqrt(m* k_n) = {c:.4g} "
+                f"{fill} c_n / sqrt(m* k_n) = {c:.4g} "
                 f"(m* = {p.m:.4g} kg, k_n = {hertz_constant(p):.4g} N/m^1.5), at or beyond the no-rebound "
                 f"limit sqrt(5) = {NO_REBOUND:.4f} of this law: they would not rebound (restitution 0), "
                 f"which no engine here takes as a restitution; the largest damping constant this fill "
@@ -106,21 +92,10 @@ def damping_restitution(scene: Scene) -> dict[str, float]:
     return out
 
 
-def damping_mapping(scene: Scene) -> dict:
+def damping_mapping(c_n: float, pairs: dict[str, Pair]) -> dict:
     """What the damping constant became, per contact type (for sidecars and scene notes)."""
-    c_n = float(scene.contact.damping_constant or 0.0)
     out: dict = {"damping_constant": c_n, "law": "f_n = k_n delta^1.5 + c_n delta^0.25 d(delta)/dt (paper eq. 1)"}
-    for key, p in fill_pairs(scene).items():
+    for key, p in pairs.items():
         c = reduced_damping(c_n, p)
         out[key] = {"m_eff": p.m, "k_n": hertz_constant(p), "reduced_damping": c, "restitution": restitution_of(c)}
     return out
-
-
-def scene_restitution(scene: Scene) -> Restitution:
-    """The achieved restitution of every contact type: the scene's `contact.restitution`,
-    or the one its `contact.damping_constant` gives (as a Restitution)."""
-    from damper_analysis.model.scene import Restitution
-
-    if scene.contact.restitution is not None:
-        return scene.contact.restitution
-    return Restitution(**damping_restitution(scene))

@@ -71,11 +71,13 @@ def pair(label: str, mi: Material, ri: float, mj: Material, rj: float = INF) -> 
 
 
 def law_beta(e: float) -> float:
-    """beta = ln e / sqrt(ln^2 e + pi^2) (<= 0), the damping factor of LIGGGHTS' Hertz law."""
-    if e >= 1.0:
-        return 0.0
-    le = math.log(e)
-    return le / math.sqrt(le * le + math.pi**2)
+    """beta = ln e / sqrt(ln^2 e + pi^2) (<= 0), the damping factor of LIGGGHTS' Hertz law
+    for the law's coefficient e: reference_solver.restitution.beta_from_coefficient, its
+    one home (the solver uses it, and it knows nothing of this package)."""
+    # imported here: reference_solver loads numba (see law_coefficient)
+    from reference_solver.restitution import beta_from_coefficient
+
+    return beta_from_coefficient(e)
 
 
 def restitution_of_beta(beta: float) -> float:

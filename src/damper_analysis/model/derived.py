@@ -160,9 +160,7 @@ def pair_impact_speed(scene: Scene, p: Pair) -> float:
 
 def derived(scene: Scene) -> Derived:
     """The derived numbers of a scene, with the time step resolved (not yet checked)."""
-    from damper_analysis.model.contact_damping import scene_restitution
-
-    rest = scene_restitution(scene)
+    rest = scene.achieved_restitution
     e = min(rest.particle_particle, rest.particle_wall)
     xi = damping_ratio(e)
     crit_n, crit_t, tc, dmax, dratio, vmax = INF, None, INF, 0.0, 0.0, 0.0

@@ -32,7 +32,9 @@ from pydantic import (
     model_validator,
 )
 
+from damper_analysis.model import contact_damping
 from damper_analysis.model import materials as matlib
+from damper_analysis.model.contact_law import Pair
 from damper_analysis.model.materials import Integer, Material, Name, Number, refuse_booleans
 from damper_analysis.model.overrides import OverrideError, override
 from damper_analysis.model.yamlio import YamlError, load_mapping
@@ -422,9 +424,7 @@ class Scene(_Strict):
             raise ValueError(f"effects.damper acts on a free box; excitation kind is {kind!r}")
         _check_fit(self)
         if self.contact.damping_constant is not None:
-            from damper_analysis.model.contact_damping import damping_restitution
-
-            damping_restitution(self)  # refuses a fill it cannot map, or a contact that cannot rebound
+            self.damping_restitution()  # refuses a fill it cannot map, or a contact that cannot rebound
         return self
 
     # Convenience views -------------------------------------------------------------
@@ -448,6 +448,40 @@ class Scene(_Strict):
         return required(ex.amplitude, "container.excitation.amplitude"), required(
             ex.frequency, "container.excitation.frequency"
         )
+
+    @property
+    def achieved_restitution(self) -> Restitution:
+        """The achieved restitution of every contact type: `contact.restitution`, or the one
+        `contact.damping_constant` gives (model/contact_damping.py)."""
+        if self.contact.restitution is not None:
+            return self.contact.restitution
+        return Restitution(**self.damping_restitution())
+
+    def damping_pairs(self) -> dict[str, Pair]:
+        """The contact types `contact.damping_constant` maps (particle_particle,
+        particle_wall): a fill of one material and one diameter; a ValueError for any other."""
+        groups = self.particles.groups
+        g = groups[0]
+        if len(groups) != 1 or g.diameter is None:
+            raise ValueError(
+                "contact.damping_constant needs a fill of one material and one diameter (got "
+                f"{len(groups)} group(s){'' if g.diameter is not None else ', a size distribution'}): "
+                "a restitution per pair of materials and sizes is not taken by the engines yet; "
+                "give contact.restitution instead"
+            )
+        return contact_damping.fill_pairs(g.material, g.diameter, self.container.wall_material)
+
+    def damping_restitution(self) -> dict[str, float]:
+        """{particle_particle, particle_wall: achieved restitution} of the damping constant
+        (contact_damping.damping_restitution), refusing a contact that cannot rebound."""
+        g = self.particles.groups[0]
+        fill = f"{g.material.name} spheres of {g.mean_diameter * 1e3:g} mm"
+        c_n = float(self.contact.damping_constant or 0.0)
+        return contact_damping.damping_restitution(c_n, self.damping_pairs(), fill)
+
+    def damping_mapping(self) -> dict:
+        """What the damping constant became, per contact type (sidecars, scene notes)."""
+        return contact_damping.damping_mapping(float(self.contact.damping_constant or 0.0), self.damping_pairs())
 
     @property
     def law_parts(self) -> dict[str, str]:

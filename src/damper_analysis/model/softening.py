@@ -46,9 +46,7 @@ def softened(scene: Scene, scale: float) -> Scene:
     if scene.contact.damping_constant is not None:
         # The paper's damping constant fixes a restitution through the REAL k_n; softened
         # moduli would change it, so it becomes the restitutions it gives before E scales.
-        from damper_analysis.model.contact_damping import damping_restitution
-
-        rest = damping_restitution(scene)
+        rest = scene.damping_restitution()
         data["contact"].pop("damping_constant")
         data["contact"]["restitution"] = rest
         data.setdefault("assumptions", {})["contact.restitution"] = (

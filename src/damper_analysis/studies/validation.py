@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import os
 
-from damper_analysis.engines import ENGINES, get_engine
+from damper_analysis.engines import ENGINES, get_engine, unsupported
 from damper_analysis.model.derived import Derived, stable_derived
 from damper_analysis.model.scene import Scene, SceneError
 from damper_analysis.studies.resources import output_rows, run_mem_mb
@@ -63,7 +63,7 @@ def validate(scene: Scene, engine: str | None = None, options: dict | None = Non
     if engine is not None:
         adapter = get_engine(engine)
         adapter.check_options(options)
-        why = adapter.unsupported(scene)  # e.g. an effect the engine does not model
+        why = unsupported(engine, scene)  # e.g. an effect the engine does not model
         if why:
             raise SceneError(why)
     d = stable_derived(scene)  # arithmetic only (the packing's room is counted, not built)

@@ -10,7 +10,6 @@ import numpy as np
 
 from damper_analysis.engines.base import EngineError
 from damper_analysis.engines.render import comment_text
-from damper_analysis.model.contact_damping import scene_restitution
 from damper_analysis.model.contact_law import law_coefficient
 from damper_analysis.model.packing import Packing
 from damper_analysis.model.scene import Scene, required
@@ -50,7 +49,7 @@ def pair_matrix(scene: Scene, pp: float, pw: float) -> list[list[float]]:
 def restitution_mapping(scene: Scene) -> dict:
     """coefficientRestitution for LIGGGHTS such that a binary collision achieves the scene's
     restitution (reference_solver.restitution; LIGGGHTS' hertz law with limitForce off)."""
-    r = scene_restitution(scene)
+    r = scene.achieved_restitution
     for key in ("particle_particle", "particle_wall"):
         e = getattr(r, key)
         if e <= LOWEST_RESTITUTION:

@@ -27,7 +27,6 @@ import math
 from dataclasses import dataclass
 
 from damper_analysis.engines.base import EngineError, RunPlan
-from damper_analysis.model.contact_damping import scene_restitution
 from damper_analysis.model.contact_law import damping_ratio, law_coefficient, normal_compliance, shear_compliance
 from damper_analysis.model.materials import Material
 from damper_analysis.model.scene import Scene, required
@@ -99,7 +98,7 @@ def contact_values(plan: RunPlan) -> ContactValues:
     law cannot reach."""
     scene = plan.scene
     mats = distinct_materials(scene)
-    rest = scene_restitution(scene)
+    rest = scene.achieved_restitution
     e = {"pp": rest.particle_particle, "pw": rest.particle_wall}
     try:
         betan = {k: betan_for_restitution(v) for k, v in e.items()}
