@@ -165,7 +165,7 @@ def test_table2_sets_each_engine_beside_the_paper():
             },
         ]
     )
-    t2 = table2(summary, _info(), ["reference", "liggghts"]).set_index("case")
+    t2 = table2(summary, _info(), ["reference", "liggghts"], "reference").set_index("case")
     assert list(t2.index) == ["6", "12"]  # the study table's labels, in its order
     assert t2.loc["6", "paper_simulated"] == 0.9 and t2.loc["12", "role"] == "fitted"
     assert t2.loc["6", "reference_mean"] == 0.95 and t2.loc["6", "liggghts_mean"] == 1.3
