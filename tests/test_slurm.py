@@ -132,7 +132,9 @@ def test_liggghts_runs_inside_a_job_step(cluster, tmp_path):
     """`srun damper run -e liggghts`: a job step sets SLURM_STEP_ID, from which OpenMPI
     concludes that `liggghts` was launched by srun as an MPI rank (and Debian's OpenMPI has
     no Slurm PMI to join it); the adapter must start LIGGGHTS as on a workstation. The run
-    must finish with a trace whose drop conserves energy to the adapter's own tolerance."""
+    must finish with a trace whose 20 ms of free fall (the sphere lands at 0.1 s) keeps its
+    kinetic + potential energy: velocity Verlet is exact under a constant force, measured
+    7e-14 of E0 (a local run of the same command); asked 1e-10."""
     scene = ROOT / "config" / "scenes" / "single_drop.yaml"
     out = tmp_path / "drop"
     _run(
@@ -156,7 +158,11 @@ def test_liggghts_runs_inside_a_job_step(cluster, tmp_path):
     )
     meta = json.loads((out / "trace.json").read_text())
     assert meta["engine"] == "liggghts" and meta["steps"] > 0
-    assert len(pd.read_csv(out / "trace.csv")) >= 2
+    t = pd.read_csv(out / "trace.csv")
+    assert len(t) >= 100 and t["t"].iloc[-1] == pytest.approx(0.02, rel=1e-3)
+    energy = (t["e_part_kin"] + t["e_part_pot"] + t["e_part_rot"]).to_numpy()
+    assert np.max(np.abs(energy - energy[0])) < 1e-10 * energy[0]
+    assert (t["e_contact"] == 0).all()  # still falling: no contact yet
 
 
 # --- the pipeline through profiles/slurm versus locally ---------------------------------------
