@@ -1,4 +1,10 @@
-"""The contact law, one small function per effect (all ``@njit``, pure, scalars in/out).
+"""The contact law as parts, one small function per effect (all ``@njit``, pure, scalars and
+3-tuples in and out), composed as LAMMPS' GRANULAR package composes its pair styles: a
+normal part, a tangential part and a rolling part, the tangential and rolling ones each with
+an OFF variant.  ``NORMAL``, ``TANGENTIAL`` and ``ROLLING`` name the parts a kernel can be
+built with (``kernels.make_stepper``); one composer (``kernels.make_stepper.contact``) serves
+sphere-sphere and sphere-wall contacts alike.  How to add a part: reference_solver/README.md,
+"Adding a law part".
 
 Sources (LIGGGHTS-PUBLIC 3.8):
 - effective properties: ``MODEL_PARAMS::createYeff/createGeff`` (``contact_model_constants``
@@ -16,6 +22,7 @@ Conventions (as LIGGGHTS): ``en`` is the unit normal pointing from j (or the wal
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 from numba import njit
 
@@ -143,6 +150,77 @@ def rolling_cdt(w1, w2, w3, en1, en2, en3, mur, fn_elastic, arm):
 @njit(cache=True, error_model="numpy")
 def cross(a1, a2, a3, b1, b2, b3):
     return a2 * b3 - a3 * b2, a3 * b1 - a1 * b3, a1 * b2 - a2 * b1
+
+
+# ------------------------------------------------------------------ the law's parts
+# Each kind of part has one signature, so that the composer calls any part of the kind the
+# same way; the 3-vectors are tuples.
+#   normal:     (yeff, reff, meff, beta, delta, vn) -> (fn_elastic, fn_damping, elastic_energy)
+#   tangential: (history, vt, en, delta, geff, reff, meff, beta, mu, fn, dt_history)
+#               -> (history, f_spring, f_dashpot, slip_work, stored_energy)
+#   rolling:    (w_rel, en, mur, fn_elastic, arm) -> torque on i
+# vn = (v_i - v_j) . en, vt the tangential velocity of the contact points, fn = fn_elastic +
+# fn_damping; dt_history = 0: evaluate without advancing the history (a run's set-up).
+
+
+@njit(cache=True, error_model="numpy")
+def normal_hertz(yeff, reff, meff, beta, delta, vn):
+    """Hertz with its dashpot (hertz_normal): the elastic and damping parts and the energy."""
+    fn_el, fn_damp, _kn, e_el = hertz_normal(yeff, reff, meff, beta, delta, vn)
+    return fn_el, fn_damp, e_el
+
+
+@njit(cache=True, error_model="numpy")
+def tangential_off(history, vt, en, delta, geff, reff, meff, beta, mu, fn, dt_history):
+    """No tangential force (frictionless); never called: the composer's branch is folded away."""
+    z = (0.0, 0.0, 0.0)
+    return history, z, z, 0.0, 0.0
+
+
+@njit(cache=True, error_model="numpy")
+def tangential_mindlin_history(history, vt, en, delta, geff, reff, meff, beta, mu, fn, dt_history):
+    """Mindlin's stiffness and dashpot (mindlin_tangential_coefficients) on LIGGGHTS' history
+    spring with its Coulomb cap (tangential_history)."""
+    kt, gammat = mindlin_tangential_coefficients(geff, reff, meff, beta, delta)
+    (s1, s2, s3, fs1, fs2, fs3, fd1, fd2, fd3, slip, stored) = tangential_history(
+        history[0], history[1], history[2], vt[0], vt[1], vt[2], en[0], en[1], en[2], kt, gammat, mu, fn, dt_history
+    )
+    return (s1, s2, s3), (fs1, fs2, fs3), (fd1, fd2, fd3), slip, stored
+
+
+@njit(cache=True, error_model="numpy")
+def rolling_off(w_rel, en, mur, fn_elastic, arm):
+    """No rolling resistance; never called: the composer's branch is folded away."""
+    return (0.0, 0.0, 0.0)
+
+
+@njit(cache=True, error_model="numpy")
+def rolling_torque_cdt(w_rel, en, mur, fn_elastic, arm):
+    """CDT rolling (rolling_cdt)."""
+    return rolling_cdt(w_rel[0], w_rel[1], w_rel[2], en[0], en[1], en[2], mur, fn_elastic, arm)
+
+
+class LawPart(NamedTuple):
+    """One part of the contact law and what it needs from the kernels.
+
+    ``fn``: the part's function (the kind's signature above).  ``acts``: False for an OFF
+    variant, whose branch in the composer is folded away at compile time (no code, no cost,
+    no columns).  ``history``: the part carries a 3-vector per contact from step to step
+    (the kernels then keep one per listed pair and per sphere-wall contact, carry it over a
+    list rebuild and clear it when the contact opens)."""
+
+    name: str
+    fn: object
+    acts: bool = True
+    history: bool = False
+
+
+NORMAL = {"hertz": LawPart("hertz", normal_hertz)}
+TANGENTIAL = {
+    "off": LawPart("off", tangential_off, acts=False),
+    "mindlin": LawPart("mindlin", tangential_mindlin_history, history=True),
+}
+ROLLING = {"off": LawPart("off", rolling_off, acts=False), "cdt": LawPart("cdt", rolling_torque_cdt)}
 
 
 def _stable_module_identities(namespace, module):

@@ -1,35 +1,49 @@
 """The compiled time-step kernels.
 
-``make_stepper(gravity, friction, rolling, damper, box_motion, parallel, drive)`` returns the
-``@njit`` kernels of one combination of effects (``Kernels``).  The flags are closure
-constants, which numba freezes at compile time: the branch of an effect that is off is
-constant-folded away, so a scene without friction runs, and even contains, no tangential
-code (tests check the LLVM IR).  Kernels are cached per combination in-process
-(``functools.lru_cache``) and on disk (numba ``cache=True``; see "disk cache" below).
+``make_stepper(gravity, tangential, rolling, damper, box_motion, parallel=, drive=, normal=)``
+returns the ``@njit`` kernels of one combination of effects and law parts (``Kernels``).
+The flags and the parts' declarations (contact.LawPart) are closure constants, which numba
+freezes at compile time: the branch of an effect or law part that is off is folded away,
+so a scene without friction runs, and even contains, no tangential code (tests check the
+LLVM IR).  Kernels are cached per combination in-process (``functools.cache``) and on disk
+(numba ``cache=True``; see "disk cache" below).
 
 State is passed as a few named structures (``Bodies``, ``Params``, ``Neighbours``,
-``Walls``, ``Tallies`` and the ``box`` array), not as positional arrays.
+``Walls``, ``Contacts`` for the pairs and the walls, ``Tallies`` and the ``box`` array),
+not as positional arrays.
 
-One step is LIGGGHTS' ``fix nve/sphere`` velocity Verlet:
+One step (``run_steps``) is LIGGGHTS' ``fix nve/sphere`` velocity Verlet, and reads as
+jax-md's ``velocity_verlet``, part by part:
 
-    v += dt/2 F/m,  omega += dt/2 T/I          (I = 2/5 m r^2)
-    x += dt v                                   (box: X += dt V, or X = A sin(2 pi f t))
-    F, T = forces(x, v_half, omega_half)        (dashpots see the half-step velocities)
-    v += dt/2 F/m,  omega += dt/2 T/I
+    half kick    v += dt/2 F/m,  omega += dt/2 T/I     (I = 2/5 m r^2)
+    drift        x += dt v
+    box          its half kick and drift (X += dt V, or X = A sin(2 pi f t))
+    neighbours   a new Verlet list if a sphere went more than skin/2
+    pair pass    F, T of the pairs at x_{n+1}, v_{n+1/2} (dashpots see the half step)
+    walls        the six planes' contacts; then the closing half kick v += dt/2 F/m
+    box          its force and closing half kick
+    tallies      each mechanism's power at v_{n+1}, trapezoid-integrated
+
+A part works block by block (``half_kick``, ``drift``, ``pair_block``, ``wall_block``,
+``power_block`` take a block's range), and the loops over blocks are threaded in the
+threaded build.  The contact law is one composer (``contact``) of three parts, normal,
+tangential and rolling (contact.py: NORMAL, TANGENTIAL, ROLLING), the same for pairs and
+walls.
 
 Contacts.  Candidate pairs come from a Verlet list (``Neighbours``): every pair i < j
 closer than r_i + r_j + skin, sorted by (i, j), rebuilt from linked cells only when some
 sphere has moved more than skin/2 since the last build (then no pair outside the list
 can touch; LIGGGHTS' ``neighbor skin`` / ``neigh_modify check yes``).  The tangential
 history lives in the pair's slot and is carried to the new list by a merge of the two
-sorted lists.  The six walls are analytic planes tested per sphere.  One contact
-composer (``contact``: Hertz normal, history tangential, CDT rolling, contact.py) serves
-both sphere-sphere and sphere-wall contacts, as LIGGGHTS uses one model for both.
+sorted lists.  The six walls are analytic planes tested per sphere.  The pair pass and the
+walls write the contacts that touch into ``Contacts``: compacted (each block's touching
+contacts in its own rows, in the order met) and in columns, which is what the power
+samples read.
 
-Determinism with threads.  Each pair writes its force and torques into its own record
-(``Neighbours.load``), and each sphere then gathers the records of its pairs in a fixed
+Determinism with threads.  Each pair writes its force and torques into its own load
+(``Neighbours.load``), and each sphere then gathers the loads of its pairs in a fixed
 order (its partners by increasing index): no two threads add into the same number.  The
-serial build skips the records: its pair pass adds each pair into its two spheres at
+serial build skips the loads: its pair pass adds each pair into its two spheres at
 once, and since the list is sorted by (i, j) a sphere receives its pairs in that same
 order (first those it is the second sphere of, then its own), so the sums are the
 gather's, bit for bit, at a third less memory traffic.
@@ -46,8 +60,9 @@ so the power of every dissipative force is sampled as F_n . v_n *after* the clos
 half-kick and integrated with the trapezoid rule.  The power of one mechanism's force g
 at a contact (on i; -g on j, or the reaction on the wall) with torques -cr (en x g) is
 g . (v_i - v_j - (cr_i omega_i + cr_j omega_j) x en): the velocity of the contact
-points, from the record's en, lever arms and force parts (normal dashpot, tangential
-dashpot, tangential spring, rolling torque; particle-particle and particle-wall apart).
+points, from the contact's columns: en, lever arms and force parts (normal dashpot,
+tangential dashpot, tangential spring, rolling torque; particle-particle and particle-wall
+apart).
 Coulomb slip is booked per contact when the spring is capped (mu |Fn| times the slip).
 The Hertz spring, the box spring and gravity are conservative: their energy is stored,
 not tallied, and the balance closes to the O(dt^2) energy error of velocity Verlet.
@@ -62,14 +77,10 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit, prange
 
-from .contact import (
-    _stable_module_identities,
-    effective_moduli,
-    hertz_normal,
-    mindlin_tangential_coefficients,
-    rolling_cdt,
-    tangential_history,
-)
+from .contact import NORMAL as NORMAL_PARTS
+from .contact import ROLLING as ROLLING_PARTS
+from .contact import TANGENTIAL as TANGENTIAL_PARTS
+from .contact import _stable_module_identities, effective_moduli
 
 # --- mechanism categories of the power tallies: plast/pnow and acc[category]
 C_NDAMP_PP, C_NDAMP_PW = 0, 1  # normal dashpot
@@ -89,14 +100,9 @@ NBOX = 6
 S_EN, S_ET_PP, S_ET_PW, S_MAXOV, S_MAXFN, S_OVERFLOW, S_NCONT_PP, S_NCONT_PW = range(8)
 NST = 8
 
-# --- a pair's load (Neighbours.load[k]), what the gather reads: force on i, torques on i and j
+# --- a pair's load (Neighbours.load[k]), what the threaded gather reads: force on i, torques on i and j
 L_F, L_TI, L_TJ = 0, 3, 6
 NLOAD = 9
-# --- a contact's record (Neighbours.rec[k], Walls.rec[6 i + w]), what the power tallies
-#     read: unit normal, normal dashpot (along en), lever arms, tangential dashpot and
-#     spring, rolling torque on i
-R_EN, R_FND, R_CRI, R_CRJ, R_FD, R_FS, R_RT = 0, 3, 4, 5, 6, 9, 12
-NREC = 15
 # --- a pair's constants (Neighbours.const[k]), set when the list is built
 P_REFF, P_MEFF, P_YEFF, P_GEFF = 0, 1, 2, 3
 NCONST = 4
@@ -181,7 +187,7 @@ class Params(NamedTuple):
 
 class Neighbours(NamedTuple):
     """Verlet list of the pairs i < j within r_i + r_j + skin, sorted by (i, j), and per pair
-    its tangential history and contact record.  The pairs of sphere i, by increasing
+    its tangential history (a law part with ``history``), open flag and constants.  The pairs of sphere i, by increasing
     partner index, are ``adj[adj_start[i]:adj_mid[i]]`` (i is the pair's second sphere)
     and ``adj[adj_mid[i]:adj_start[i+1]]`` (its first).  The force and torques of a pair
     that does not touch are zero in its ``load``, so the gather reads them unconditionally.
@@ -194,7 +200,6 @@ class Neighbours(NamedTuple):
     active: np.ndarray
     shear: np.ndarray
     load: np.ndarray
-    rec: np.ndarray
     const: np.ndarray
     adj_start: np.ndarray
     adj_mid: np.ndarray
@@ -214,11 +219,35 @@ class Neighbours(NamedTuple):
 
 
 class Walls(NamedTuple):
-    """Sphere-wall contacts, per sphere i and plane w: history, open flag and record."""
+    """Sphere-wall contacts, per sphere i and plane w: history and open flag."""
 
     shear: np.ndarray
     active: np.ndarray
-    rec: np.ndarray
+
+
+class Contacts(NamedTuple):
+    """The touching contacts of the last force pass, compacted and in columns: what the
+    power samples of the tallies read (one for the pairs, one for the walls).
+
+    Block b's contacts (see "Determinism") are rows ``first .. first + count[b] - 1`` with
+    ``first`` the block's first pair (pairs) or 6 x its first sphere (walls), in pair (or
+    sphere, then plane) order: each block writes its own rows, and a block's sums run over
+    its contacts in the order the pair pass met them.  ``i``, ``j``: the spheres (a wall's
+    j is its plane, 0..5); ``en`` (3, m): the unit normal to i; ``fnd``: the normal dashpot
+    force along en; ``cri``, ``crj``: the lever arms; ``fd``, ``fs`` (3, m): the tangential
+    dashpot and spring parts on i; ``rt`` (3, m): the rolling torque on i.  The columns of a
+    part that is off have one row and are never touched."""
+
+    count: np.ndarray
+    i: np.ndarray
+    j: np.ndarray
+    en: np.ndarray
+    fnd: np.ndarray
+    cri: np.ndarray
+    crj: np.ndarray
+    fd: np.ndarray
+    fs: np.ndarray
+    rt: np.ndarray
 
 
 class Tallies(NamedTuple):
@@ -325,6 +354,20 @@ def put(a, i, c, v):
 
 
 @njit(cache=True, error_model="numpy", inline="always")
+def col(a, c):
+    """a[0:3, c] as a tuple (a column of a (3, m) array)."""
+    return (a[0, c], a[1, c], a[2, c])
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def put_col(a, c, v):
+    """a[0:3, c] = v."""
+    a[0, c] = v[0]
+    a[1, c] = v[1]
+    a[2, c] = v[2]
+
+
+@njit(cache=True, error_model="numpy", inline="always")
 def block(b, m, nblk):
     """Range [lo, hi) of block b of nblk over m items."""
     return (b * m) // nblk, ((b + 1) * m) // nblk
@@ -368,45 +411,65 @@ ZERO3 = (0.0, 0.0, 0.0)
 
 
 class Kernels(NamedTuple):
-    """The compiled functions of one flag combination (setup and run_steps drive a run;
-    the others are exposed for inspection and tests)."""
+    """The compiled functions of one combination of effects and law parts (setup and
+    run_steps drive a run; the step's parts and the law are exposed for inspection, tests
+    and bench/bench_reference.py's split of a step)."""
 
     setup: object
     run_steps: object
-    rebuild: object
-    forces: object
+    neighbours: object
+    pair_pass: object
+    wall_pass: object
     sample_powers: object
     contact: object
     pair_contact: object
     wall_contact: object
 
 
+def _law_part(table, kind, name):
+    try:
+        return table[name]
+    except KeyError:
+        raise ValueError(f"{kind}={name!r}: must be one of {sorted(table)}") from None
+
+
 @cache
 def make_stepper(
     gravity: bool,
-    friction: bool,
-    rolling: bool,
+    tangential: str,
+    rolling: str,
     damper: bool,
     box_motion: str,
     cache: bool = True,
     parallel: bool = False,
     drive: bool = False,
+    normal: str = "hertz",
 ):
-    """Build the kernels for one combination of effects (see module docstring).
+    """Build the kernels for one combination of effects and law parts (module docstring).
 
-    setup(hold, bodies, nb, walls, prm, box, tallies): build the neighbour list, evaluate
-        forces without advancing the tangential history (as LIGGGHTS' setup before a run)
-        and sample the tally powers at the current state.
-    run_steps(nsteps, hold, bodies, nb, walls, prm, box, tallies): advance nsteps steps.
+    ``normal``, ``tangential``, ``rolling``: the names of the law's parts in
+    contact.NORMAL, contact.TANGENTIAL, contact.ROLLING ("off" is the OFF variant).
+    setup(hold, bodies, nb, walls, pairs, wall_contacts, prm, box, tallies): build the
+        neighbour list, evaluate forces without advancing the tangential history (as
+        LIGGGHTS' setup before a run) and sample the tally powers at the current state.
+    run_steps(nsteps, hold, bodies, nb, walls, pairs, wall_contacts, prm, box, tallies):
+        advance nsteps steps.
     ``hold`` (runtime) keeps the box at rest at its current X (settling stage).
     ``parallel`` compiles the loops over blocks as threaded loops (numba prange); the
     serial kernels run the same blocks in order, so the results are the same bits.
     ``drive`` (free box only) adds F0 sin(omega_d t) to the box force, t = step dt from
     the release, and tallies its power F V into the input work.
     """
+    NORMAL_PART = _law_part(NORMAL_PARTS, "normal", normal)
+    TANGENTIAL_PART = _law_part(TANGENTIAL_PARTS, "tangential", tangential)
+    ROLLING_PART = _law_part(ROLLING_PARTS, "rolling", rolling)
+    normal_force = NORMAL_PART.fn
+    tangential_force = TANGENTIAL_PART.fn
+    rolling_torque = ROLLING_PART.fn
+    TANGENTIAL = TANGENTIAL_PART.acts  # a tangential force: lever arms, its contact columns, its tallies
+    HISTORY = TANGENTIAL_PART.history  # ... that carries a history from step to step
+    ROLLING = ROLLING_PART.acts
     GRAVITY = bool(gravity)
-    FRICTION = bool(friction)
-    ROLLING = bool(rolling)
     DAMPER = bool(damper)
     MOTION = _MOTION_CODE[box_motion]
     PARALLEL = bool(parallel)
@@ -417,8 +480,9 @@ def make_stepper(
         raise ValueError("drive needs box_motion='free'")
     WALL_NORMALS = _WALL_NORMALS
     SRC = _SOURCE_KEY  # see "disk cache" above
-    KEY = f"{GRAVITY}-{FRICTION}-{ROLLING}-{DAMPER}-{MOTION}-{PARALLEL}-{DRIVE}-{cache}-{SRC}"
-    TAG = f"g{GRAVITY:d}f{FRICTION:d}r{ROLLING:d}d{DAMPER:d}p{PARALLEL:d}" + ("F" if DRIVE else "") + f"_{box_motion}"
+    LAW = f"{NORMAL_PART.name}_{TANGENTIAL_PART.name}_{ROLLING_PART.name}"
+    KEY = f"{GRAVITY}-{LAW}-{DAMPER}-{MOTION}-{PARALLEL}-{DRIVE}-{cache}-{SRC}"
+    TAG = f"g{GRAVITY:d}d{DAMPER:d}p{PARALLEL:d}" + ("F" if DRIVE else "") + f"_{box_motion}_{LAW}"
 
     def kernel(fn, inline="never", threaded=False):
         """@njit, named per flag combination (see "disk cache" above)."""
@@ -432,6 +496,13 @@ def make_stepper(
         # reference counting of every array would cost ~1 us per contact; inlined it vanishes
         return kernel(fn, inline="always")
 
+    def block_kernel(fn):
+        # a block's share of a step part, which takes the structures: inlined into the
+        # serial loops; a real call (a few ns) in the threaded build, where numba (0.68)
+        # drops the stores into a structure's arrays made by a function inlined into a
+        # prange loop (bench/trace_identity.py caught it: no force at all on two threads)
+        return kernel(fn, inline="never" if PARALLEL else "always")
+
     def threaded_kernel(fn):
         return kernel(fn, threaded=True)
 
@@ -443,8 +514,9 @@ def make_stepper(
 
     # ------------------------------------------------------------- the contact law
     @inlined_kernel
-    def contact(en, delta, vr, w_arm, w_roll, yeff, geff, reff, meff, beta, mu, mur, roll_arm, shear, dt_shear):
-        """One contact, sphere-sphere or sphere-wall (LIGGGHTS: one model for both).
+    def contact(en, delta, vr, w_arm, w_roll, yeff, geff, reff, meff, beta, mu, mur, roll_arm, history, dt_history):
+        """One contact, sphere-sphere or sphere-wall (LIGGGHTS: one model for both): the
+        normal, tangential and rolling parts (contact.py), each as built.
 
         en: unit normal to i; delta: overlap; vr: v_i - v_j (the wall's velocity for a wall);
         w_arm = cr_i omega_i + cr_j omega_j (lever arms: LIGGGHTS' contact radii r - delta/2),
@@ -455,38 +527,20 @@ def make_stepper(
         rolling torque on i).
         """
         vn = dot(vr, en)
-        fn_el, fn_damp, _kn, e_el = hertz_normal(yeff, reff, meff, beta, delta, vn)
+        fn_el, fn_damp, e_el = normal_force(yeff, reff, meff, beta, delta, vn)
         fs = ZERO3
         fd = ZERO3
         slip = 0.0
         stored = 0.0
         rt = ZERO3
-        if FRICTION:
-            x = cross(w_arm, en)
-            vt = sub(axpy(-vn, en, vr), x)
-            kt, gammat = mindlin_tangential_coefficients(geff, reff, meff, beta, delta)
-            (s1, s2, s3, fs1, fs2, fs3, fd1, fd2, fd3, slip, stored) = tangential_history(
-                shear[0],
-                shear[1],
-                shear[2],
-                vt[0],
-                vt[1],
-                vt[2],
-                en[0],
-                en[1],
-                en[2],
-                kt,
-                gammat,
-                mu,
-                fn_el + fn_damp,
-                dt_shear,
+        if TANGENTIAL:
+            vt = sub(axpy(-vn, en, vr), cross(w_arm, en))
+            history, fs, fd, slip, stored = tangential_force(
+                history, vt, en, delta, geff, reff, meff, beta, mu, fn_el + fn_damp, dt_history
             )
-            shear = (s1, s2, s3)
-            fs = (fs1, fs2, fs3)
-            fd = (fd1, fd2, fd3)
         if ROLLING:
-            rt = rolling_cdt(w_roll[0], w_roll[1], w_roll[2], en[0], en[1], en[2], mur, fn_el, roll_arm)
-        return fn_el, fn_damp, e_el, shear, fs, fd, slip, stored, rt
+            rt = rolling_torque(w_roll, en, mur, fn_el, roll_arm)
+        return fn_el, fn_damp, e_el, history, fs, fd, slip, stored, rt
 
     # (a plain call for numba, inlined by LLVM: scalars and 3-tuples in and out, so no
     # reference counting; inlined into the threaded loops at numba's level instead, it
@@ -501,7 +555,7 @@ def make_stepper(
         f = (fn * en[0], fn * en[1], fn * en[2])
         ti = ZERO3
         tj = ZERO3
-        if FRICTION:
+        if TANGENTIAL:
             ft = axpy(1.0, fs, fd)
             f = axpy(1.0, f, ft)
             c = cross(en, ft)
@@ -512,14 +566,13 @@ def make_stepper(
             tj = sub(tj, rt)
         return f, ti, tj
 
-    # ------------------------------------------------------------- particle-particle
     # (the per-contact functions take and return scalars and 3-tuples only: an inlined
     # function with array arguments and branches keeps numba's reference counting of
-    # every array, ~50 ns a call; the loops in ``forces`` read and write the arrays)
+    # every array, ~50 ns a call; the block loops below read and write the arrays)
     @inlined_kernel
-    def pair_contact(d, rsq, ri, rj, reff, meff, yeff, geff, vr, wi, wj, shear, prm, dt_shear):
+    def pair_contact(d, rsq, ri, rj, reff, meff, yeff, geff, vr, wi, wj, history, prm, dt_history):
         """Sphere i on sphere j (touching), d = x_i - x_j: the force on i and the torques
-        on i and j, and the parts the record keeps (see R_*)."""
+        on i and j, and the parts the contact's columns keep (see Contacts)."""
         r = math.sqrt(rsq)
         inv_r = 1.0 / r
         en = (d[0] * inv_r, d[1] * inv_r, d[2] * inv_r)
@@ -528,56 +581,55 @@ def make_stepper(
         crj = 0.0
         w_arm = ZERO3
         w_roll = ZERO3
-        if FRICTION:
+        if TANGENTIAL:
             cri = ri - 0.5 * delta
             crj = rj - 0.5 * delta
             w_arm = axpy(cri, wi, axpy(crj, wj, ZERO3))
         if ROLLING:
             w_roll = sub(wi, wj)
-        fn_el, fn_damp, e_el, shear, fs, fd, slip, stored, rt = contact(
+        fn_el, fn_damp, e_el, history, fs, fd, slip, stored, rt = contact(
             en, delta, vr, w_arm, w_roll, yeff, geff, reff, meff, prm.beta_pp, prm.mu_pp, prm.mur_pp, reff,
-            shear, dt_shear,
+            history, dt_history,
         )  # fmt: skip
         fn = fn_el + fn_damp
         f, ti, tj = contact_load(en, fn, fs, fd, rt, cri, crj)
         ov = delta / min(ri, rj)
-        return f, ti, tj, en, fn_damp, cri, crj, fd, fs, rt, shear, e_el, slip, stored, abs(fn), ov
+        return f, ti, tj, en, fn_damp, cri, crj, fd, fs, rt, history, e_el, slip, stored, abs(fn), ov
 
-    # ------------------------------------------------------------- particle-wall
     @inlined_kernel
-    def wall_contact(en, dist, ri, mi, yeff, geff, vr, wi, shear, prm, dt_shear):
+    def wall_contact(en, dist, ri, mi, yeff, geff, vr, wi, history, prm, dt_history):
         """Sphere i on a plane with unit normal en (into the box) at distance dist < r_i,
         vr = v_i - v_wall.  As fix wall/gran: reff = r_i, meff = m_i, the wall's own E, nu.
         Returns the force and torque on i (the box gets the reaction -F, its x part) and
-        the parts the record keeps."""
+        the parts the contact's columns keep."""
         delta = ri - dist
         cr = ri - 0.5 * delta  # LIGGGHTS' lever arm for walls too (surface_model_default.h)
         w_arm = ZERO3
         w_roll = ZERO3
-        if FRICTION:
+        if TANGENTIAL:
             w_arm = (cr * wi[0], cr * wi[1], cr * wi[2])
         if ROLLING:
             w_roll = wi
         # rolling arm r_i: what LIGGGHTS 3.8.0 does for walls (measured, see rolling_cdt)
-        fn_el, fn_damp, e_el, shear, fs, fd, slip, stored, rt = contact(
+        fn_el, fn_damp, e_el, history, fs, fd, slip, stored, rt = contact(
             en, delta, vr, w_arm, w_roll, yeff, geff, ri, mi, prm.beta_pw, prm.mu_pw, prm.mur_pw, ri,
-            shear, dt_shear,
+            history, dt_history,
         )  # fmt: skip
         fn = fn_el + fn_damp
         f, t, _ = contact_load(en, fn, fs, fd, rt, cr, 0.0)  # the wall's torque is not needed
-        return f, t, fn_damp, cr, fd, fs, rt, shear, e_el, slip, stored, abs(fn), delta / ri
+        return f, t, fn_damp, cr, fd, fs, rt, history, e_el, slip, stored, abs(fn), delta / ri
 
     @inlined_kernel
     def contact_powers(en, fnd, cri, crj, fd, fs, rt, vr, wi, wj):
         """Power of each mechanism (normal dashpot, tangential dashpot, tangential spring,
-        rolling) of one contact's record at velocities vr = v_i - v_j (or - v_wall), spins
-        wi, wj (a wall: wj = 0, crj = 0): g . (vr - (cri wi + crj wj) x en) for a force g,
+        rolling) of one contact at velocities vr = v_i - v_j (or - v_wall), spins wi, wj
+        (a wall: wj = 0, crj = 0): g . (vr - (cri wi + crj wj) x en) for a force g,
         rt . (wi - wj) for the rolling torque."""
         p_nd = fnd * dot(en, vr)
         p_td = 0.0
         p_ts = 0.0
         p_roll = 0.0
-        if FRICTION:
+        if TANGENTIAL:
             vc = sub(vr, cross(axpy(cri, wi, axpy(crj, wj, ZERO3)), en))
             p_td = dot(fd, vc)
             p_ts = dot(fs, vc)
@@ -585,9 +637,305 @@ def make_stepper(
             p_roll = dot(rt, sub(wi, wj))
         return p_nd, p_td, p_ts, p_roll
 
-    # ------------------------------------------------------------- the neighbour list
+    # ------------------------------------------------------------- a block's share of a part
+    # (spheres lo .. hi-1 or pairs lo .. hi-1; inlined into the step's loops over blocks)
+    @block_kernel
+    def half_kick(bodies, lo, hi, dth):
+        """v += dt/2 F/m,  omega += dt/2 T/I."""
+        vel = bodies.vel
+        omega = bodies.omega
+        for i in range(lo, hi):
+            im = dth * bodies.inv_mass[i]
+            ii = dth * bodies.inv_inertia[i]
+            for d in range(3):
+                vel[i, d] += im * bodies.force[i, d]
+                omega[i, d] += ii * bodies.torque[i, d]
+
+    @block_kernel
+    def drift(bodies, x_ref, lo, hi, dt):
+        """x += dt v; returns the largest squared distance a sphere has gone since the
+        neighbour list was built."""
+        pos = bodies.pos
+        far = 0.0
+        for i in range(lo, hi):
+            d2 = 0.0
+            for d in range(3):
+                pos[i, d] += dt * bodies.vel[i, d]
+                s = pos[i, d] - x_ref[i, d]
+                d2 += s * s
+            far = max(far, d2)
+        return far
+
+    @block_kernel
+    def gather(bodies, nb, prm, lo, hi):
+        """Threaded build: each sphere's force and torque from gravity and its pairs' loads,
+        in partner order (see "Determinism")."""
+        mass = bodies.mass
+        load = nb.load
+        adj = nb.adj
+        for i in range(lo, hi):
+            f = ZERO3
+            if GRAVITY:
+                f = (0.0, 0.0, -mass[i] * prm.gravity)
+            t = ZERO3
+            for a in range(nb.adj_start[i], nb.adj_mid[i]):  # i second: -F and the torque on j
+                k = adj[a]
+                f = sub(f, row(load, k, L_F))
+                t = axpy(1.0, t, row(load, k, L_TJ))
+            for a in range(nb.adj_mid[i], nb.adj_start[i + 1]):  # i first
+                k = adj[a]
+                f = axpy(1.0, f, row(load, k, L_F))
+                t = axpy(1.0, t, row(load, k, L_TI))
+            put(bodies.force, i, 0, f)
+            put(bodies.torque, i, 0, t)
+
+    @block_kernel
+    def pair_block(b, lo, hi, dt_history, bodies, nb, pc, prm, blk):
+        """The listed pairs lo .. hi-1 of block b: the law on those that touch, their
+        force into the spheres (serial) or into their loads (threaded), their columns into
+        the block's rows of ``pc``, the block's sums into ``blk[b]``."""
+        pos = bodies.pos
+        vel = bodies.vel
+        omega = bodies.omega
+        radius = bodies.radius
+        force = bodies.force
+        torque = bodies.torque
+        pi = nb.pi
+        pj = nb.pj
+        active = nb.active
+        shear = nb.shear
+        load = nb.load
+        const = nb.const
+        # the block's sums in locals, stored once at the end of the block: the same
+        # additions in the same order as into blk (the same bits), and no thread writes
+        # into the cache line of a neighbouring block's row for every contact (false sharing)
+        e_sum = 0.0
+        nc = 0.0
+        slip_sum = 0.0
+        stored_sum = 0.0
+        max_ov = 0.0
+        max_fn = 0.0
+        c = lo  # the block's next row of pc
+        for k in range(lo, hi):
+            i = pi[k]
+            j = pj[k]
+            d = sub(row(pos, i), row(pos, j))
+            rsq = dot(d, d)
+            radsum = radius[i] + radius[j]
+            if rsq >= radsum * radsum:
+                if active[k]:  # it opened: no force, and no history carried over
+                    active[k] = 0
+                    if PARALLEL:
+                        for q in range(NLOAD):
+                            load[k, q] = 0.0
+                    if HISTORY:
+                        put(shear, k, 0, ZERO3)
+                continue
+            active[k] = 1
+            h_old = ZERO3
+            if HISTORY:
+                h_old = row(shear, k)
+            (f, ti, tj, en, fnd, cri, crj, fd, fs, rt, h_new, e_el, slip, stored, fn, ov) = pair_contact(
+                d, rsq, radius[i], radius[j], const[k, P_REFF], const[k, P_MEFF], const[k, P_YEFF],
+                const[k, P_GEFF], sub(row(vel, i), row(vel, j)), row(omega, i), row(omega, j), h_old, prm,
+                dt_history,
+            )  # fmt: skip
+            if PARALLEL:
+                put(load, k, L_F, f)
+                put(load, k, L_TI, ti)
+                put(load, k, L_TJ, tj)
+            else:  # pair order is each sphere's gather order: the same sums, the same bits
+                put(force, i, 0, axpy(1.0, row(force, i), f))
+                put(torque, i, 0, axpy(1.0, row(torque, i), ti))
+                put(force, j, 0, sub(row(force, j), f))
+                put(torque, j, 0, axpy(1.0, row(torque, j), tj))
+            if HISTORY:
+                put(shear, k, 0, h_new)
+            pc.i[c] = i
+            pc.j[c] = j
+            put_col(pc.en, c, en)
+            pc.fnd[c] = fnd
+            if TANGENTIAL:
+                pc.cri[c] = cri
+                pc.crj[c] = crj
+                put_col(pc.fd, c, fd)
+                put_col(pc.fs, c, fs)
+                slip_sum += slip
+                stored_sum += stored
+            if ROLLING:
+                put_col(pc.rt, c, rt)
+            c += 1
+            e_sum += e_el
+            nc += 1.0
+            max_ov = max(max_ov, ov)
+            max_fn = max(max_fn, fn)
+        pc.count[b] = c - lo
+        blk[b, K_EN] = e_sum
+        blk[b, K_NC_PP] = nc
+        blk[b, K_SLIP_PP] = slip_sum
+        blk[b, K_ET_PP] = stored_sum
+        blk[b, K_MAXOV] = max_ov
+        blk[b, K_MAXFN] = max_fn
+
+    @block_kernel
+    def wall_block(b, lo, hi, dt_history, bodies, walls, wc, prm, box, blk):
+        """Spheres lo .. hi-1 of block b on the six analytic planes moving with the box at
+        (vh, 0, 0): their force added into the spheres', their columns into the block's
+        rows of ``wc``, the block's sums into ``blk[b]`` (its energy, overlap and force
+        continue the pair pass's sums of block b, as in one pass)."""
+        pos = bodies.pos
+        vel = bodies.vel
+        omega = bodies.omega
+        radius = bodies.radius
+        mass = bodies.mass
+        force = bodies.force
+        torque = bodies.torque
+        wact = walls.active
+        wshear = walls.shear
+        vh = box[B_VH]
+        x_lo = box[B_X] - 0.5 * prm.lx
+        x_hi = box[B_X] + 0.5 * prm.lx
+        half_ly = 0.5 * prm.ly
+        e_sum = blk[b, K_EN]
+        max_ov = blk[b, K_MAXOV]
+        max_fn = blk[b, K_MAXFN]
+        nc = 0.0
+        react = 0.0
+        slip_pw = 0.0
+        stored_pw = 0.0
+        gx_nd = 0.0
+        gx_td = 0.0
+        gx_ts = 0.0
+        c = 6 * lo  # the block's next row of wc
+        for i in range(lo, hi):
+            f = row(force, i)
+            t = row(torque, i)
+            ri = radius[i]
+            for w in range(6):
+                if w == 0:
+                    dist = pos[i, 0] - x_lo
+                elif w == 1:
+                    dist = x_hi - pos[i, 0]
+                elif w == 2:
+                    dist = pos[i, 1] + half_ly
+                elif w == 3:
+                    dist = half_ly - pos[i, 1]
+                elif w == 4:
+                    dist = pos[i, 2]
+                else:
+                    dist = prm.lz - pos[i, 2]
+                if dist >= ri:
+                    if wact[i, w]:
+                        wact[i, w] = 0
+                        if HISTORY:
+                            # contact open: forget its history (LIGGGHTS zeroes c_history)
+                            wshear[i, w, 0] = 0.0
+                            wshear[i, w, 1] = 0.0
+                            wshear[i, w, 2] = 0.0
+                    continue
+                wact[i, w] = 1
+                en = (WALL_NORMALS[w, 0], WALL_NORMALS[w, 1], WALL_NORMALS[w, 2])
+                h_old = ZERO3
+                if HISTORY:
+                    h_old = (wshear[i, w, 0], wshear[i, w, 1], wshear[i, w, 2])
+                vr = (vel[i, 0] - vh, vel[i, 1], vel[i, 2])
+                (fw, tw, fnd, cr, fd, fs, rt, h_new, e_el, slip, stored, fn, ov) = wall_contact(
+                    en, dist, ri, mass[i], bodies.yeff_wall[i], bodies.geff_wall[i], vr, row(omega, i), h_old, prm,
+                    dt_history,
+                )  # fmt: skip
+                f = axpy(1.0, f, fw)
+                t = axpy(1.0, t, tw)
+                wc.i[c] = i
+                wc.j[c] = w
+                put_col(wc.en, c, en)
+                wc.fnd[c] = fnd
+                gx_nd += fnd * en[0]
+                if HISTORY:
+                    wshear[i, w, 0] = h_new[0]
+                    wshear[i, w, 1] = h_new[1]
+                    wshear[i, w, 2] = h_new[2]
+                if TANGENTIAL:
+                    wc.cri[c] = cr
+                    put_col(wc.fd, c, fd)
+                    put_col(wc.fs, c, fs)
+                    gx_td += fd[0]
+                    gx_ts += fs[0]
+                    slip_pw += slip
+                    stored_pw += stored
+                if ROLLING:
+                    put_col(wc.rt, c, rt)
+                c += 1
+                e_sum += e_el
+                nc += 1.0
+                react -= fw[0]  # the wall pushes the box back (x: the only free direction)
+                max_ov = max(max_ov, ov)
+                max_fn = max(max_fn, fn)
+            put(force, i, 0, f)
+            put(torque, i, 0, t)
+        wc.count[b] = c - 6 * lo
+        blk[b, K_EN] = e_sum
+        blk[b, K_MAXOV] = max_ov
+        blk[b, K_MAXFN] = max_fn
+        blk[b, K_NC_PW] = nc
+        blk[b, K_REACT] = react
+        blk[b, K_SLIP_PW] = slip_pw
+        blk[b, K_ET_PW] = stored_pw
+        blk[b, K_GX_ND] = gx_nd
+        blk[b, K_GX_TD] = gx_td
+        blk[b, K_GX_TS] = gx_ts
+
+    @block_kernel
+    def power_block(b, first, bodies, cs, wall, blk):
+        """The powers of block b's contacts in ``cs`` (rows first .. first + count[b] - 1)
+        at the current velocities, summed into blk[b] (pairs, or with ``wall`` the spheres'
+        share of their wall contacts; the box's share, -g_x V, is added by sample_powers)."""
+        vel = bodies.vel
+        omega = bodies.omega
+        p_nd = 0.0
+        p_td = 0.0
+        p_ts = 0.0
+        p_roll = 0.0
+        for c in range(first, first + cs.count[b]):
+            i = cs.i[c]
+            # (the columns of a part that is off have one row: never read)
+            cri = 0.0
+            crj = 0.0
+            fd = ZERO3
+            fs = ZERO3
+            rt = ZERO3
+            if TANGENTIAL:
+                cri = cs.cri[c]
+                fd = col(cs.fd, c)
+                fs = col(cs.fs, c)
+            if ROLLING:
+                rt = col(cs.rt, c)
+            if wall:  # the sphere's share: the wall does not move in the sphere's frame of the tally
+                vr = row(vel, i)
+                wj = ZERO3
+            else:
+                j = cs.j[c]
+                if TANGENTIAL:
+                    crj = cs.crj[c]
+                vr = sub(row(vel, i), row(vel, j))
+                wj = row(omega, j)
+            q_nd, q_td, q_ts, q_roll = contact_powers(
+                col(cs.en, c), cs.fnd[c], cri, crj, fd, fs, rt, vr, row(omega, i), wj
+            )
+            p_nd += q_nd
+            if TANGENTIAL:
+                p_td += q_td
+                p_ts += q_ts
+            if ROLLING:
+                p_roll += q_roll
+        k = C_NDAMP_PW if wall else C_NDAMP_PP
+        blk[b, K_POW + k] = p_nd
+        blk[b, K_POW + k + (C_TDAMP_PP - C_NDAMP_PP)] = p_td
+        blk[b, K_POW + k + (C_TSPR_PP - C_NDAMP_PP)] = p_ts
+        blk[b, K_POW + k + (C_ROLL_PP - C_NDAMP_PP)] = p_roll
+
+    # ------------------------------------------------------------- the step's parts
     @kernel
-    def rebuild(bodies, nb, prm, box, st):
+    def neighbours(bodies, nb, prm, box, st):
         """Build the Verlet list at the current positions (see Neighbours), carry the
         tangential history of the pairs that stay over, and index the pairs per sphere."""
         if SRC == 0:  # never true; makes SRC part of the cache key (see "disk cache")
@@ -600,7 +948,7 @@ def make_stepper(
         for k in range(n_old):
             nb.old_pi[k] = nb.pi[k]
             nb.old_pj[k] = nb.pj[k]
-            if FRICTION:
+            if HISTORY:
                 nb.old_shear[k, 0] = nb.shear[k, 0]
                 nb.old_shear[k, 1] = nb.shear[k, 1]
                 nb.old_shear[k, 2] = nb.shear[k, 2]
@@ -647,7 +995,7 @@ def make_stepper(
                     st[S_OVERFLOW] = 1.0
         nb.meta[0] = m
         nb.meta[1] += 1
-        if FRICTION:
+        if HISTORY:
             # both lists are sorted by (i, j): one merge carries the histories over
             a = 0
             for k in range(m):
@@ -702,12 +1050,35 @@ def make_stepper(
             nb.x_ref[i, 1] = pos[i, 1]
             nb.x_ref[i, 2] = pos[i, 2]
 
-    # ------------------------------------------------------------- all forces
     @step_kernel
-    def forces(dt_shear, dth, hold, bodies, nb, walls, prm, box, tallies):
-        """Forces and torques at the current positions (velocities: the half step), then
-        the closing half-kick v += dth F/m of every sphere (dth = 0: none, for setup), and
-        the spheres' share of the wall-contact powers at the kicked velocities."""
+    def pair_pass(dt_history, bodies, nb, pc, prm, tallies):
+        """Every listed pair at the current positions (velocities: the half step), block by
+        block; serial: each sphere's sums start from gravity and take its pairs in turn."""
+        if SRC == 0:  # never true; makes SRC part of the cache key (see "disk cache")
+            return
+        blk = tallies.blk
+        nblk = blk.shape[0]
+        n = bodies.pos.shape[0]
+        npair = nb.meta[0]
+        for b in range(nblk):
+            for c in range(NBS):
+                blk[b, c] = 0.0
+        if not PARALLEL:
+            # serial: the pairs add into the spheres' sums directly (see "Determinism"),
+            # which start from gravity as the threaded gather does
+            for i in range(n):
+                put(bodies.force, i, 0, (0.0, 0.0, -bodies.mass[i] * prm.gravity) if GRAVITY else ZERO3)
+                put(bodies.torque, i, 0, ZERO3)
+        for q in prange(nblk):
+            b = tallies.order[q] if PARALLEL else q
+            lo, hi = block(b, npair, nblk)
+            pair_block(b, lo, hi, dt_history, bodies, nb, pc, prm, blk)
+
+    @step_kernel
+    def wall_pass(dt_history, dth, bodies, nb, walls, wc, prm, box, tallies):
+        """Per sphere: (threaded) gather its pairs and gravity, add its wall contacts, then
+        the closing half-kick (dth = 0: none, for setup); then the block sums in block
+        order (energies, counts, the walls' reaction on the box)."""
         if SRC == 0:  # never true; makes SRC part of the cache key (see "disk cache")
             return
         blk = tallies.blk
@@ -715,241 +1086,14 @@ def make_stepper(
         st = tallies.st
         acc = tallies.acc
         n = bodies.pos.shape[0]
-        npair = nb.meta[0]
-        for b in range(nblk):
-            for c in range(NBS):
-                blk[b, c] = 0.0
-        pos = bodies.pos
-        vel = bodies.vel
-        omega = bodies.omega
-        radius = bodies.radius
-        mass = bodies.mass
-        yeff_wall = bodies.yeff_wall
-        geff_wall = bodies.geff_wall
-        pi = nb.pi
-        pj = nb.pj
-        active = nb.active
-        shear = nb.shear
-        load = nb.load
-        rec = nb.rec
-        const = nb.const
-        force = bodies.force
-        torque = bodies.torque
-        if not PARALLEL:
-            # serial: the pairs add into the spheres' sums directly (see "Determinism"),
-            # which start from gravity as the threaded gather does
-            for i in range(n):
-                put(force, i, 0, (0.0, 0.0, -mass[i] * prm.gravity) if GRAVITY else ZERO3)
-                put(torque, i, 0, ZERO3)
-        # ---- sphere-sphere: each pair into its own record (threaded) or into its spheres
-        for q in prange(nblk):
-            b = tallies.order[q] if PARALLEL else q
-            lo, hi = block(b, npair, nblk)
-            # the block's sums in locals, stored once at the end of the block: the same
-            # additions in the same order as into blk (the same bits), and no thread writes
-            # into the cache line of a neighbouring block's row for every contact (false sharing)
-            e_sum = 0.0
-            nc = 0.0
-            slip_sum = 0.0
-            stored_sum = 0.0
-            max_ov = 0.0
-            max_fn = 0.0
-            for k in range(lo, hi):
-                i = pi[k]
-                j = pj[k]
-                d = sub(row(pos, i), row(pos, j))
-                rsq = dot(d, d)
-                radsum = radius[i] + radius[j]
-                if rsq >= radsum * radsum:
-                    if active[k]:  # it opened: no force, and no history carried over
-                        active[k] = 0
-                        if PARALLEL:
-                            for c in range(NLOAD):
-                                load[k, c] = 0.0
-                        if FRICTION:
-                            put(shear, k, 0, ZERO3)
-                    continue
-                active[k] = 1
-                s_old = ZERO3
-                if FRICTION:
-                    s_old = row(shear, k)
-                (f, ti, tj, en, fnd, cri, crj, fd, fs, rt, s_new, e_el, slip, stored, fn, ov) = pair_contact(
-                    d, rsq, radius[i], radius[j], const[k, P_REFF], const[k, P_MEFF], const[k, P_YEFF],
-                    const[k, P_GEFF], sub(row(vel, i), row(vel, j)), row(omega, i), row(omega, j), s_old, prm,
-                    dt_shear,
-                )  # fmt: skip
-                if PARALLEL:
-                    put(load, k, L_F, f)
-                    put(load, k, L_TI, ti)
-                    put(load, k, L_TJ, tj)
-                else:  # pair order is each sphere's gather order: the same sums, the same bits
-                    put(force, i, 0, axpy(1.0, row(force, i), f))
-                    put(torque, i, 0, axpy(1.0, row(torque, i), ti))
-                    put(force, j, 0, sub(row(force, j), f))
-                    put(torque, j, 0, axpy(1.0, row(torque, j), tj))
-                put(rec, k, R_EN, en)
-                rec[k, R_FND] = fnd
-                if FRICTION:
-                    put(shear, k, 0, s_new)
-                    rec[k, R_CRI] = cri
-                    rec[k, R_CRJ] = crj
-                    put(rec, k, R_FD, fd)
-                    put(rec, k, R_FS, fs)
-                    slip_sum += slip
-                    stored_sum += stored
-                if ROLLING:
-                    put(rec, k, R_RT, rt)
-                e_sum += e_el
-                nc += 1.0
-                max_ov = max(max_ov, ov)
-                max_fn = max(max_fn, fn)
-            blk[b, K_EN] = e_sum
-            blk[b, K_NC_PP] = nc
-            blk[b, K_SLIP_PP] = slip_sum
-            blk[b, K_ET_PP] = stored_sum
-            blk[b, K_MAXOV] = max_ov
-            blk[b, K_MAXFN] = max_fn
-        # ---- per sphere: gather its pairs, its walls, gravity; kick
-        X = box[B_X]
-        vh = box[B_VH]
-        x_lo = X - 0.5 * prm.lx
-        x_hi = X + 0.5 * prm.lx
-        half_ly = 0.5 * prm.ly
-        adj = nb.adj
-        adj_start = nb.adj_start
-        adj_mid = nb.adj_mid
-        wact = walls.active
-        wshear = walls.shear
-        wrec = walls.rec
         for q in prange(nblk):
             b = tallies.order[q] if PARALLEL else q
             lo, hi = block(b, n, nblk)
-            # the block's sums in locals, as in the pair pass (the same bits as into blk)
-            e_sum = blk[b, K_EN]
-            max_ov = blk[b, K_MAXOV]
-            max_fn = blk[b, K_MAXFN]
-            nc = 0.0
-            react = 0.0
-            slip_pw = 0.0
-            stored_pw = 0.0
-            gx_nd = 0.0
-            gx_td = 0.0
-            gx_ts = 0.0
-            p_nd_sum = 0.0
-            p_td_sum = 0.0
-            p_ts_sum = 0.0
-            p_roll_sum = 0.0
-            for i in range(lo, hi):
-                if PARALLEL:
-                    f = ZERO3
-                    if GRAVITY:
-                        f = (0.0, 0.0, -mass[i] * prm.gravity)
-                    t = ZERO3
-                    for a in range(adj_start[i], adj_mid[i]):  # i second: -F and the torque on j
-                        k = adj[a]
-                        f = sub(f, row(load, k, L_F))
-                        t = axpy(1.0, t, row(load, k, L_TJ))
-                    for a in range(adj_mid[i], adj_start[i + 1]):  # i first
-                        k = adj[a]
-                        f = axpy(1.0, f, row(load, k, L_F))
-                        t = axpy(1.0, t, row(load, k, L_TI))
-                else:  # the pairs' sums, added by the pair pass
-                    f = row(force, i)
-                    t = row(torque, i)
-                # six analytic planes moving with the box at (vh, 0, 0)
-                ri = radius[i]
-                for w in range(6):
-                    if w == 0:
-                        dist = pos[i, 0] - x_lo
-                    elif w == 1:
-                        dist = x_hi - pos[i, 0]
-                    elif w == 2:
-                        dist = pos[i, 1] + half_ly
-                    elif w == 3:
-                        dist = half_ly - pos[i, 1]
-                    elif w == 4:
-                        dist = pos[i, 2]
-                    else:
-                        dist = prm.lz - pos[i, 2]
-                    if dist >= ri:
-                        if wact[i, w]:
-                            wact[i, w] = 0
-                            if FRICTION:
-                                # contact open: forget its history (LIGGGHTS zeroes c_history)
-                                wshear[i, w, 0] = 0.0
-                                wshear[i, w, 1] = 0.0
-                                wshear[i, w, 2] = 0.0
-                        continue
-                    wact[i, w] = 1
-                    en = (WALL_NORMALS[w, 0], WALL_NORMALS[w, 1], WALL_NORMALS[w, 2])
-                    s_old = ZERO3
-                    if FRICTION:
-                        s_old = (wshear[i, w, 0], wshear[i, w, 1], wshear[i, w, 2])
-                    vr = (vel[i, 0] - vh, vel[i, 1], vel[i, 2])
-                    (fw, tw, fnd, cr, fd, fs, rt, s_new, e_el, slip, stored, fn, ov) = wall_contact(
-                        en, dist, ri, mass[i], yeff_wall[i], geff_wall[i], vr, row(omega, i), s_old, prm, dt_shear
-                    )
-                    f = axpy(1.0, f, fw)
-                    t = axpy(1.0, t, tw)
-                    q = i * 6 + w  # the record row of (i, w)
-                    wrec[q, R_FND] = fnd
-                    gx_nd += fnd * en[0]
-                    if FRICTION:
-                        wshear[i, w, 0] = s_new[0]
-                        wshear[i, w, 1] = s_new[1]
-                        wshear[i, w, 2] = s_new[2]
-                        wrec[q, R_CRI] = cr
-                        put(wrec, q, R_FD, fd)
-                        put(wrec, q, R_FS, fs)
-                        gx_td += fd[0]
-                        gx_ts += fs[0]
-                        slip_pw += slip
-                        stored_pw += stored
-                    if ROLLING:
-                        put(wrec, q, R_RT, rt)
-                    e_sum += e_el
-                    nc += 1.0
-                    react -= fw[0]  # the wall pushes the box back (x: the only free direction)
-                    max_ov = max(max_ov, ov)
-                    max_fn = max(max_fn, fn)
-                put(force, i, 0, f)
-                put(torque, i, 0, t)
-                if dth != 0.0:
-                    im = dth * bodies.inv_mass[i]
-                    ii = dth * bodies.inv_inertia[i]
-                    for d in range(3):
-                        vel[i, d] += im * f[d]
-                        omega[i, d] += ii * t[d]
-                # the sphere's share of its wall contacts' powers at the kicked velocities
-                # (the box's share, -g_x V, is added by sample_powers)
-                for w in range(6):
-                    if wact[i, w]:
-                        q = i * 6 + w
-                        en = (WALL_NORMALS[w, 0], WALL_NORMALS[w, 1], WALL_NORMALS[w, 2])
-                        p_nd, p_td, p_ts, p_roll = contact_powers(
-                            en, wrec[q, R_FND], wrec[q, R_CRI], 0.0, row(wrec, q, R_FD), row(wrec, q, R_FS),
-                            row(wrec, q, R_RT), row(vel, i), row(omega, i), ZERO3,
-                        )  # fmt: skip
-                        p_nd_sum += p_nd
-                        if FRICTION:
-                            p_td_sum += p_td
-                            p_ts_sum += p_ts
-                        if ROLLING:
-                            p_roll_sum += p_roll
-            blk[b, K_EN] = e_sum
-            blk[b, K_MAXOV] = max_ov
-            blk[b, K_MAXFN] = max_fn
-            blk[b, K_NC_PW] = nc
-            blk[b, K_REACT] = react
-            blk[b, K_SLIP_PW] = slip_pw
-            blk[b, K_ET_PW] = stored_pw
-            blk[b, K_GX_ND] = gx_nd
-            blk[b, K_GX_TD] = gx_td
-            blk[b, K_GX_TS] = gx_ts
-            blk[b, K_POW + C_NDAMP_PW] = p_nd_sum
-            blk[b, K_POW + C_TDAMP_PW] = p_td_sum
-            blk[b, K_POW + C_TSPR_PW] = p_ts_sum
-            blk[b, K_POW + C_ROLL_PW] = p_roll_sum
+            if PARALLEL:
+                gather(bodies, nb, prm, lo, hi)
+            wall_block(b, lo, hi, dt_history, bodies, walls, wc, prm, box, blk)
+            if dth != 0.0:
+                half_kick(bodies, lo, hi, dth)
         # ---- the block sums, in block order
         e = 0.0
         et_pp = 0.0
@@ -964,7 +1108,7 @@ def make_stepper(
             react += blk[b, K_REACT]
             st[S_MAXOV] = max(st[S_MAXOV], blk[b, K_MAXOV])
             st[S_MAXFN] = max(st[S_MAXFN], blk[b, K_MAXFN])
-            if FRICTION:
+            if TANGENTIAL:
                 et_pp += blk[b, K_ET_PP]
                 et_pw += blk[b, K_ET_PW]
                 acc[A_SLIP_PP] += blk[b, K_SLIP_PP]
@@ -975,58 +1119,62 @@ def make_stepper(
         st[S_NCONT_PP] = nc_pp
         st[S_NCONT_PW] = nc_pw
         box[B_REACT] = react
-        # ---- the box: M X'' = -k X - C V + (wall reactions)_x
+
+    @inlined_kernel
+    def box_force(hold, prm, box):
+        """The free box: M X'' = -k X - C V + (wall reactions)_x, at this force pass."""
         if MOTION == FREE:
             if hold:
                 box[B_F] = 0.0
             else:
-                fb = -prm.box_stiffness * X + box[B_REACT]
+                fb = -prm.box_stiffness * box[B_X] + box[B_REACT]
                 if DAMPER:
-                    fb -= prm.box_damper * vh  # dashpot sees the half-step velocity, like the particles
+                    fb -= prm.box_damper * box[B_VH]  # dashpot sees the half-step velocity, like the particles
                 if DRIVE:
                     fb += prm.drive_force * math.sin(prm.omega_d * box[B_STEP] * prm.dt)  # at this force pass's time
                 box[B_F] = fb
 
-    # ------------------------------------------------------------- tally powers
+    @inlined_kernel
+    def box_half_kick(hold, prm, box, closing):
+        """The box's half-kick: V += dt/2 F/M (free), or its prescribed velocity at the
+        step's end (harmonic, the closing one)."""
+        if MOTION == FREE:
+            if not hold:
+                box[B_V] += 0.5 * prm.dt * box[B_F] / prm.box_mass
+        elif MOTION == HARMONIC:
+            if closing and not hold:
+                box[B_V] = prm.amplitude * prm.omega_h * math.cos(prm.omega_h * box[B_STEP] * prm.dt)
+
+    @inlined_kernel
+    def box_drift(hold, prm, box):
+        """The box's drift over the step, and the velocity its walls move at meanwhile."""
+        dt = prm.dt
+        box[B_STEP] += 1.0
+        if hold:
+            box[B_VH] = 0.0
+        elif MOTION == FREE:
+            box[B_VH] = box[B_V]
+            box[B_X] += dt * box[B_V]
+        elif MOTION == HARMONIC:
+            # prescribed: the drift velocity is the exact chord of X(t) over the step
+            xn = prm.amplitude * math.sin(prm.omega_h * box[B_STEP] * dt)
+            box[B_VH] = (xn - box[B_X]) / dt
+            box[B_X] = xn
+
     @step_kernel
-    def sample_powers(hold, bodies, nb, prm, box, tallies, pw):
-        """Power delivered by each mechanism at the current (full-step) velocities; the
-        wall contacts' sphere shares were summed by ``forces`` after its kick."""
+    def sample_powers(hold, bodies, nb, pc, wc, prm, box, tallies, pw):
+        """Power delivered by each mechanism at the current (full-step) velocities, from the
+        contacts of the last force pass, into pw."""
         if SRC == 0:  # never true; makes SRC part of the cache key (see "disk cache")
             return
         blk = tallies.blk
         nblk = blk.shape[0]
+        n = bodies.pos.shape[0]
         npair = nb.meta[0]
-        vel = bodies.vel
-        omega = bodies.omega
-        pi = nb.pi
-        pj = nb.pj
-        active = nb.active
-        rec = nb.rec
         for q in prange(nblk):
             b = tallies.order[q] if PARALLEL else q
-            p_nd = 0.0
-            p_td = 0.0
-            p_ts = 0.0
-            p_roll = 0.0
-            lo, hi = block(b, npair, nblk)
-            for k in range(lo, hi):
-                if active[k]:
-                    i = pi[k]
-                    j = pj[k]
-                    q_nd, q_td, q_ts, q_roll = contact_powers(
-                        row(rec, k, R_EN), rec[k, R_FND], rec[k, R_CRI], rec[k, R_CRJ], row(rec, k, R_FD),
-                        row(rec, k, R_FS), row(rec, k, R_RT), sub(row(vel, i), row(vel, j)), row(omega, i),
-                        row(omega, j),
-                    )  # fmt: skip
-                    p_nd += q_nd
-                    p_td += q_td
-                    p_ts += q_ts
-                    p_roll += q_roll
-            blk[b, K_POW + C_NDAMP_PP] = p_nd
-            blk[b, K_POW + C_TDAMP_PP] = p_td
-            blk[b, K_POW + C_TSPR_PP] = p_ts
-            blk[b, K_POW + C_ROLL_PP] = p_roll
+            power_block(b, block(b, npair, nblk)[0], bodies, pc, False, blk)
+            power_block(b, 6 * block(b, n, nblk)[0], bodies, wc, True, blk)
         V = box[B_V]
         for c in range(NCAT + 2):
             pw[c] = 0.0
@@ -1041,7 +1189,7 @@ def make_stepper(
             gx_ts += blk[b, K_GX_TS]
         # the box's share of the wall contacts: the reaction -g_x at the wall's velocity V
         pw[C_NDAMP_PW] -= gx_nd * V
-        if FRICTION:
+        if TANGENTIAL:
             pw[C_TDAMP_PW] -= gx_td * V
             pw[C_TSPR_PW] -= gx_ts * V
         if DAMPER:
@@ -1056,84 +1204,69 @@ def make_stepper(
                 # the driving force on the box, times its velocity
                 pw[A_INPUT] = prm.drive_force * math.sin(prm.omega_d * box[B_STEP] * prm.dt) * V
 
+    @block_kernel
+    def integrate_tallies(prm, tallies):
+        """The trapezoid of the last and this step's sampled powers into the energies."""
+        acc = tallies.acc
+        plast = tallies.plast
+        pnow = tallies.pnow
+        dth = 0.5 * prm.dt
+        for c in range(NCAT + 1):  # mechanisms and damper: dissipated energy
+            acc[c] -= dth * (plast[c] + pnow[c])
+            plast[c] = pnow[c]
+        acc[A_INPUT] += dth * (plast[A_INPUT] + pnow[A_INPUT])
+        plast[A_INPUT] = pnow[A_INPUT]
+
+    # ------------------------------------------------------------- a run
     @kernel
-    def setup(hold, bodies, nb, walls, prm, box, tallies):
+    def setup(hold, bodies, nb, walls, pc, wc, prm, box, tallies):
         if SRC == 0:  # never true; makes SRC part of the cache key (see "disk cache")
             return
-        rebuild(bodies, nb, prm, box, tallies.st)
-        forces(0.0, 0.0, hold, bodies, nb, walls, prm, box, tallies)
-        sample_powers(hold, bodies, nb, prm, box, tallies, tallies.plast)
+        neighbours(bodies, nb, prm, box, tallies.st)
+        pair_pass(0.0, bodies, nb, pc, prm, tallies)
+        wall_pass(0.0, 0.0, bodies, nb, walls, wc, prm, box, tallies)
+        box_force(hold, prm, box)
+        sample_powers(hold, bodies, nb, pc, wc, prm, box, tallies, tallies.plast)
 
     @threaded_kernel
-    def run_steps(nsteps, hold, bodies, nb, walls, prm, box, tallies):
+    def run_steps(nsteps, hold, bodies, nb, walls, pc, wc, prm, box, tallies):
+        """nsteps of velocity Verlet (fix nve/sphere), as jax-md's velocity_verlet reads:
+        half kick, drift, forces, half kick; then the tallies."""
         if SRC == 0:  # never true; makes SRC part of the cache key (see "disk cache")
             return
         n = bodies.pos.shape[0]
         dt = prm.dt
         dth = 0.5 * dt
-        vel = bodies.vel
-        omega = bodies.omega
-        pos = bodies.pos
         blk = tallies.blk
         nblk = blk.shape[0]
-        acc = tallies.acc
-        st = tallies.st
-        plast = tallies.plast
-        pnow = tallies.pnow
         trigger = (0.5 * prm.skin) ** 2
         for _ in range(nsteps):
-            # ---- first half-kick and drift; how far each sphere went since the list was built
+            # ---- half kick and drift: v += dt/2 F/m, x += dt v; the box likewise
             for q in prange(nblk):
                 b = tallies.order[q] if PARALLEL else q
                 lo, hi = block(b, n, nblk)
-                far = 0.0
-                for i in range(lo, hi):
-                    im = dth * bodies.inv_mass[i]
-                    ii = dth * bodies.inv_inertia[i]
-                    d2 = 0.0
-                    for d in range(3):
-                        vel[i, d] += im * bodies.force[i, d]
-                        omega[i, d] += ii * bodies.torque[i, d]
-                        pos[i, d] += dt * vel[i, d]
-                        s = pos[i, d] - nb.x_ref[i, d]
-                        d2 += s * s
-                    far = max(far, d2)
-                blk[b, K_DISP] = far
-            if MOTION == FREE:
-                if not hold:
-                    box[B_V] += dth * box[B_F] / prm.box_mass
-            box[B_STEP] += 1.0
-            if hold:
-                box[B_VH] = 0.0
-            elif MOTION == FREE:
-                box[B_VH] = box[B_V]
-                box[B_X] += dt * box[B_V]
-            elif MOTION == HARMONIC:
-                # prescribed: the drift velocity is the exact chord of X(t) over the step
-                xn = prm.amplitude * math.sin(prm.omega_h * box[B_STEP] * dt)
-                box[B_VH] = (xn - box[B_X]) / dt
-                box[B_X] = xn
+                half_kick(bodies, lo, hi, dth)
+                blk[b, K_DISP] = drift(bodies, nb.x_ref, lo, hi, dt)
+            box_half_kick(hold, prm, box, False)
+            box_drift(hold, prm, box)
+            # ---- neighbours: a new list once a sphere has gone more than skin/2
             far = 0.0
             for b in range(nblk):
                 far = max(far, blk[b, K_DISP])
             if far > trigger:
-                rebuild(bodies, nb, prm, box, st)
-            # ---- forces at x_{n+1} with half-step velocities, second half-kick
-            forces(dt, dth, hold, bodies, nb, walls, prm, box, tallies)
-            if MOTION == FREE:
-                if not hold:
-                    box[B_V] += dth * box[B_F] / prm.box_mass
-            elif MOTION == HARMONIC:
-                if not hold:
-                    box[B_V] = prm.amplitude * prm.omega_h * math.cos(prm.omega_h * box[B_STEP] * dt)
-            # ---- tallies: trapezoid of the sampled powers
-            sample_powers(hold, bodies, nb, prm, box, tallies, pnow)
-            for c in range(NCAT + 1):  # mechanisms and damper: dissipated energy
-                acc[c] -= dth * (plast[c] + pnow[c])
-                plast[c] = pnow[c]
-            acc[A_INPUT] += dth * (plast[A_INPUT] + pnow[A_INPUT])
-            plast[A_INPUT] = pnow[A_INPUT]
-            if st[S_OVERFLOW] != 0.0:
+                neighbours(bodies, nb, prm, box, tallies.st)
+            # ---- forces at x_{n+1} with the half-step velocities: pairs, then walls and
+            #      the closing half kick v += dt/2 F/m; the box's force and half kick
+            pair_pass(dt, bodies, nb, pc, prm, tallies)
+            wall_pass(dt, dth, bodies, nb, walls, wc, prm, box, tallies)
+            box_force(hold, prm, box)
+            box_half_kick(hold, prm, box, True)
+            # ---- tallies: the powers at the full-step velocities, trapezoid-integrated
+            sample_powers(hold, bodies, nb, pc, wc, prm, box, tallies, tallies.pnow)
+            integrate_tallies(prm, tallies)
+            if tallies.st[S_OVERFLOW] != 0.0:
                 return
 
-    return Kernels(setup, run_steps, rebuild, forces, sample_powers, contact, pair_contact, wall_contact)
+    return Kernels(
+        setup, run_steps, neighbours, pair_pass, wall_pass, sample_powers, contact, pair_contact, wall_contact
+    )

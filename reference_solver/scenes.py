@@ -55,6 +55,32 @@ def lattice_positions(n, radius, box_size, gap=None, seed=0, x_center=0.0, stack
     return pos
 
 
+def steel_spheres(n, box, **overrides) -> Problem:
+    """n steel 4 mm spheres at rest on a loose cubic lattice in a fixed box of inner size
+    `box` with steel walls, e = 0.5, no other effect, dt = 2e-7 s, 1 ms with a row every
+    0.1 ms; `overrides` replace or add any Problem field."""
+    r = 2e-3
+    kw = dict(
+        radius=np.full(n, r),
+        density=np.full(n, STEEL["density"]),
+        youngs=np.full(n, STEEL["youngs"]),
+        poisson=np.full(n, STEEL["poisson"]),
+        pos=lattice_positions(n, r, box),
+        vel=np.zeros((n, 3)),
+        omega=np.zeros((n, 3)),
+        wall_youngs=STEEL["youngs"],
+        wall_poisson=STEEL["poisson"],
+        restitution_pp=0.5,
+        restitution_pw=0.5,
+        box_size=box,
+        dt=2e-7,
+        duration=1e-3,
+        output_interval=1e-4,
+    )
+    kw.update(overrides)
+    return Problem(**kw)
+
+
 def baseline_free_decay(
     n=70,
     *,

@@ -11,6 +11,7 @@ import numba
 import numpy as np
 
 from . import kernels as K
+from .contact import ROLLING, TANGENTIAL
 from .problem import Problem
 
 MAX_INITIAL_OVERLAP = 0.05  # delta / r allowed at the start
@@ -119,9 +120,16 @@ def simulate(p: Problem, progress=None) -> Result:
     )
 
     friction = flags["friction"]
+    # the law's parts (contact.NORMAL, TANGENTIAL, ROLLING): what the scene's effects select
+    law = dict(
+        normal="hertz", tangential="mindlin" if friction else "off", rolling="cdt" if flags["rolling"] else "off"
+    )
+    history = TANGENTIAL[law["tangential"]].history
+    tangential = TANGENTIAL[law["tangential"]].acts
+    rolling = ROLLING[law["rolling"]].acts
     maxc = _max_contacts_per_row(radius)
     cap = max(1, n * maxc)  # pairs of the Verlet list
-    nh = cap if friction else 1  # friction off: no history is ever touched
+    nh = cap if history else 1  # no history part: no history is ever touched
     grid, cellsz = _grid(p.box_size, 2.0 * r_max + skin)
     ncell = int(np.prod(grid))
     nb = K.Neighbours(
@@ -130,7 +138,6 @@ def simulate(p: Problem, progress=None) -> Result:
         active=np.zeros(cap, dtype=np.int8),
         shear=np.zeros((nh, 3)),
         load=np.zeros((cap if p.threads > 1 else 1, K.NLOAD)),  # one thread adds into the spheres
-        rec=np.zeros((cap, K.NREC)),
         const=np.zeros((cap, K.NCONST)),
         adj_start=np.zeros(n + 1, dtype=np.int64),
         adj_mid=np.zeros(n, dtype=np.int64),
@@ -148,12 +155,26 @@ def simulate(p: Problem, progress=None) -> Result:
         cell_items=np.zeros(n, dtype=np.int64),
         pcell=np.zeros(n, dtype=np.int64),
     )
-    walls = K.Walls(
-        shear=np.zeros((n if friction else 1, 6, 3)),
-        active=np.zeros((n, 6), dtype=np.int8),
-        rec=np.zeros((6 * n, K.NREC)),  # row 6 i + w
-    )
+    walls = K.Walls(shear=np.zeros((n if history else 1, 6, 3)), active=np.zeros((n, 6), dtype=np.int8))
     nblk = min(K.NBLK, max(1, n // 32))  # blocks of >= 32 spheres
+
+    def contacts(m):
+        """Columns for m contacts; those of a law part that is off have one row."""
+        mt, mr = (m if tangential else 1), (m if rolling else 1)
+        return K.Contacts(
+            count=np.zeros(nblk, dtype=np.int64),
+            i=np.zeros(m, dtype=np.int64),
+            j=np.zeros(m, dtype=np.int64),
+            en=np.zeros((3, m)),
+            fnd=np.zeros(m),
+            cri=np.zeros(mt),
+            crj=np.zeros(mt),
+            fd=np.zeros((3, mt)),
+            fs=np.zeros((3, mt)),
+            rt=np.zeros((3, mr)),
+        )
+
+    pc, wc = contacts(cap), contacts(6 * n)  # a block's rows start at its first pair / 6 x its first sphere
     tallies = K.Tallies(
         acc=np.zeros(K.NACC),
         st=np.zeros(K.NST),
@@ -168,21 +189,22 @@ def simulate(p: Problem, progress=None) -> Result:
     threads = p.threads
     kern = K.make_stepper(
         flags["gravity"],
-        friction,
-        flags["rolling"],
+        law["tangential"],
+        law["rolling"],
         flags["damper"],
         p.box_motion,
         parallel=threads > 1,
         drive=flags["drive"],
+        normal=law["normal"],
     )
     if threads > 1:
         numba.set_num_threads(threads)
 
     def do_setup(hold):
-        kern.setup(hold, bodies, nb, walls, prm, box, tallies)
+        kern.setup(hold, bodies, nb, walls, pc, wc, prm, box, tallies)
 
     def do_steps(k, hold):
-        kern.run_steps(k, hold, bodies, nb, walls, prm, box, tallies)
+        kern.run_steps(k, hold, bodies, nb, walls, pc, wc, prm, box, tallies)
         if st[K.S_OVERFLOW]:
             raise InstabilityError(
                 f"at t={box[K.B_STEP] * dt:.6g} s: more than {cap} neighbour pairs ({maxc} a sphere); "

@@ -6,9 +6,9 @@ import math
 import numpy as np
 import pytest
 
-from reference_solver import InstabilityError, Problem, simulate
+from reference_solver import InstabilityError, simulate
 from reference_solver import kernels as K
-from reference_solver.scenes import STEEL, baseline_free_decay, lattice_positions
+from reference_solver.scenes import STEEL, baseline_free_decay, lattice_positions, steel_spheres
 
 STORED = ("e_box_kin", "e_spring", "e_part_kin", "e_part_rot", "e_part_pot", "e_contact")
 MECHANISMS = (
@@ -31,27 +31,7 @@ def balance_residual(c):
     return em + c["e_diss_total"] - c.get("e_input", 0.0) - em[0]
 
 
-def steel_problem(n, box, **kw):
-    r = 2e-3
-    base = dict(
-        radius=np.full(n, r),
-        density=np.full(n, STEEL["density"]),
-        youngs=np.full(n, STEEL["youngs"]),
-        poisson=np.full(n, STEEL["poisson"]),
-        pos=lattice_positions(n, r, box),
-        vel=np.zeros((n, 3)),
-        omega=np.zeros((n, 3)),
-        wall_youngs=STEEL["youngs"],
-        wall_poisson=STEEL["poisson"],
-        restitution_pp=0.5,
-        restitution_pw=0.5,
-        box_size=box,
-        dt=2e-7,
-        duration=1e-3,
-        output_interval=1e-4,
-    )
-    base.update(kw)
-    return Problem(**base)
+steel_problem = steel_spheres  # n steel 4 mm spheres in a fixed box, e = 0.5, no other effect
 
 
 # ----------------------------------------------------------------------- conservative
@@ -343,7 +323,7 @@ def test_absent_effects_have_no_columns_and_no_compiled_code():
     # code cannot be inspected)
     ir = {}
     for fr in (False, True):
-        kern = K.make_stepper(False, fr, fr, False, "fixed", cache=False)
+        kern = K.make_stepper(False, "mindlin" if fr else "off", "cdt" if fr else "off", False, "fixed", cache=False)
         en, z = (1.0, 0.0, 0.0), (0.0, 0.0, 0.0)
         kern.contact(en, 1e-6, z, z, z, 1e11, 4e10, 1e-3, 1e-4, -0.2, 0.3, 0.0, 1e-3, z, 1e-7)
         ir[fr] = "".join(kern.contact.inspect_llvm().values())
@@ -351,6 +331,13 @@ def test_absent_effects_have_no_columns_and_no_compiled_code():
         assert name in ir[True]
         assert name not in ir[False]
     assert len(ir[False]) < len(ir[True])
+
+
+def test_unknown_law_part_is_refused_before_compiling():
+    for kind, name in (("tangential", "paper"), ("rolling", "epsd"), ("normal", "hooke")):
+        parts = dict(tangential="mindlin", rolling="off", normal="hertz") | {kind: name}
+        with pytest.raises(ValueError, match=rf"{kind}='{name}': must be one of \["):
+            K.make_stepper(False, parts["tangential"], parts["rolling"], False, "fixed", normal=parts["normal"])
 
 
 def test_friction_kernel_after_frictionless_kernel_in_one_process():

@@ -109,8 +109,8 @@ MUTATIONS = [
         [
             (
                 "reference_solver/kernels.py",
-                "                        slip_pw += slip\n",
-                "                        pass  # mutation\n",
+                "                    slip_pw += slip\n",
+                "                    pass  # mutation\n",
             )
         ],
         REFERENCE,
@@ -122,8 +122,8 @@ MUTATIONS = [
         [
             (
                 "reference_solver/kernels.py",
-                "fb = -prm.box_stiffness * X + box[B_REACT]",
-                "fb = -prm.box_stiffness * X - box[B_REACT]",
+                "fb = -prm.box_stiffness * box[B_X] + box[B_REACT]",
+                "fb = -prm.box_stiffness * box[B_X] - box[B_REACT]",
             )
         ],
         REFERENCE,
