@@ -17,8 +17,8 @@ Rows (BENCHES, name -> callable(scene, workdir) -> (us per step, dt, steps)):
 Each row is run `--repeat` times, the rows in turn, and the fastest kept: the machine may be
 shared, and the fastest run is the least disturbed one. LIGGGHTS' figure is its 'Loop time' of the
 release run; the load average is printed so that a busy machine shows. Below the table:
-each engine's cost relative to the reference, and the goal of issue 13 (the reference at
-least 3x faster per step than LIGGGHTS' coupled deck).
+each engine's cost relative to the reference, and the goal (the reference at least 5x
+faster per step than LIGGGHTS' coupled deck).
 """
 
 from __future__ import annotations
@@ -40,7 +40,7 @@ from damper_analysis.model.scene import Scene, load_scene
 
 BASELINE = config_path("scenes", "baseline.yaml")
 
-GOAL_RATIO = 3.0  # issue 13: the reference at least 3x faster per step than the coupled deck
+GOAL_RATIO = 5.0  # the reference at least 5x faster per step than LIGGGHTS' coupled deck
 Result = tuple[float, float, int]  # us per step, dt (s), steps
 Bench = Callable[[Scene, Path], Result]
 

@@ -1,5 +1,5 @@
-"""Cost of the reference solver on the free-decay baseline scene, against the goals of
-issue 13 (printed with the numbers they judge).
+"""Cost of the reference solver on a settled bed, beside LIGGGHTS and LAMMPS on the same
+bed, against the project's speed goals (printed with the numbers they judge).
 
 Steel 4 mm spheres (45Mn2), box scaled with n^(1/3) so the fill fraction stays at ~15 %
 (40 x 20 x 20 mm for 70), M = 0.1 kg x n/70, f = 10 Hz, X0 = 5 mm, e = 0.5, mu = 0.3,
@@ -9,40 +9,47 @@ For each size: one untimed settling run, then, from the settled bed, --steps x
 max(1, 7000/n) timed steps on each of --threads.  The bed: square layers with 1 um gaps,
 each shifted by half a pitch so that a sphere sits in the hollow of the four below
 (lattice_positions(stacking="fcc")), settled for --settle s under gravity: a dense bed
-with about 2.5 open contacts per sphere (a coordination of about 5, as a random close
-packing's 5-6; 7,000 spheres: 2.46 after 0.003 s, 2.64 after 0.01 s), five pairs per
-sphere in the Verlet list.  (A simple cubic lattice settles into standing columns, one
-contact per sphere: not the scene the goal names.)
+with about 2.2-2.5 open contacts per sphere (a coordination of about 5, as a random close
+packing's 5-6), five pairs per sphere in the Verlet list.  (A simple cubic lattice settles
+into standing columns, one contact per sphere: not the scene the goals name.)
 Prints one table: microseconds per step and per particle-step (CPU time of the one-thread
 run; elapsed time per thread count, which grows on a busy machine), open contacts per
-particle, the process peak RSS; then the goals: us per particle-step at 7,000 (<= 0.06),
-the two-thread speed-up (>= 1.7, elapsed time), the cost exponent from the smallest to the
-largest size (<= 1.05).  The load average is printed: on a machine shared with other jobs
-the thread speed-up measures the sharing, not the kernels.  Each timing is the fastest of
---repeat runs, the thread counts taken in turn in every round: on the 2-core KVM machine
-the same run's time varies by up to 1.5x from minute to minute (the host's other guests),
-so one run each would compare the host's moments, not the thread counts.
+particle, the process peak RSS; then the goals at 7,000 spheres: us per particle-step
+(<= 0.12), LAMMPS gran/hertz/history's time over the reference's (>= 1.5), all but the pair
+pass (<= 0.03 us per particle-step, --parts), the two-thread speed-up (>= 1.7, elapsed
+time).  The load average is printed: on a machine shared with other jobs the thread
+speed-up measures the sharing, not the kernels.  Each timing is the fastest of --repeat
+runs, the rows taken in turn in every round: on the 2-core KVM machine the same run's time
+varies by up to 1.5x from minute to minute (the host's other guests), so one run each
+would compare the host's moments, not the rows.
 
-LIGGGHTS on the same bed (--liggghts, on by default): for each size the settled bed's
-positions become an explicit-positions scene (baseline.yaml's steel 45Mn2, the same box, dt),
-run through the package's LIGGGHTS deck (damper_analysis.engines.liggghts; one process, the
-box held for --liggghts-settle s, then --steps steps after release, all of them timed by
-LIGGGHTS' own Loop time, which includes the deck's energy computes as the reference's time
-includes its tallies). A scene's explicit positions must not overlap, so the bed is first
-spread by 3e-5 about the floor (gaps of ~0.1 um a contact); held for 2 ms, LIGGGHTS' bed
-closes them again (7,000 spheres: 2.31 open contacts per sphere at the end, the reference's
-2.23; held for 0.5 ms, 1.60, and 4-10 % cheaper than held 2-4 ms). The contacts per sphere are printed beside
-the reference's, so that a different bed shows.  The goal of 0.06
-us per particle-step was read from LIGGGHTS runs of spheres falling into a box (issue 13),
-not from this bed: the row says what LIGGGHTS costs on the bed the goal is judged on.
+LIGGGHTS on the same bed (--liggghts, on when `liggghts` is installed): for each size the
+settled bed's positions become an explicit-positions scene (baseline.yaml's steel 45Mn2,
+the same box, dt), run through the package's LIGGGHTS deck (damper_analysis.engines.liggghts;
+one process, the box held for --liggghts-settle s, then --steps steps after release, all of
+them timed by LIGGGHTS' own Loop time, which includes the deck's energy computes as the
+reference's time includes its tallies). A scene's explicit positions must not overlap, so
+the bed is first spread by 3e-5 about the floor (gaps of ~0.1 um a contact); held for 2 ms,
+LIGGGHTS' bed closes them again (7,000 spheres: 2.31 open contacts per sphere at the end,
+the reference's 2.23; held for 0.5 ms, 1.60, and 4-10 % cheaper than held 2-4 ms).
+
+LAMMPS on the same bed (--lammps, on when `lmp` is installed: Debian's package `lammps`,
+which the project's set-up does not install; `apt-get install lammps`): the settled bed as
+a LAMMPS data file (positions, velocities, spins), walls fixed at the box's rest position,
+--lammps-settle untimed steps under LAMMPS' own law, then the timed steps, LAMMPS' Loop time
+of one process: `pair_style gran/hertz/history` (its fastest Hertz style, the goal's
+yardstick) and `pair_style granular` (hertz/material, Mindlin history tangential), walls by
+`fix wall/gran` of the same law (lammps_input). The contacts per sphere of every engine are
+printed beside the reference's, so that a different bed shows.
 
     .venv/bin/python bench/bench_reference.py [--sizes 70 700 7000 10000] [--steps 1000]
                                               [--settle 0.003] [--threads 1 2] [--repeat 8]
-                                              [--no-liggghts] [--liggghts-settle 0.002] [--no-parts]
+                                              [--no-liggghts] [--liggghts-settle 0.002]
+                                              [--no-lammps] [--lammps-settle 2000] [--no-parts]
 
 --parts (on by default): where one serial step's time goes at the --thread-sizes (step_parts):
-the pair pass, the walls, gather and kick, the power samples and the rest, and what a step
-would cost without any pair pass.
+the pair pass, the walls (with the gather and the closing kick), the power samples and the
+rest, and what all but the pair pass costs per particle-step.
 """
 
 from __future__ import annotations
@@ -63,10 +70,12 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from reference_solver import kernels, simulate
 from reference_solver.scenes import baseline_free_decay
+from reference_solver.solver import SKIN_FRACTION
 
-GOAL_US_PER_PARTICLE_STEP = 0.06  # at 7,000 spheres, one thread
+GOAL_US_PER_PARTICLE_STEP = 0.12  # at 7,000 spheres, one thread
+GOAL_REST_US_PER_PARTICLE_STEP = 0.03  # the same, all but the pair pass
 GOAL_SPEEDUP_TWO_THREADS = 1.7
-GOAL_EXPONENT = 1.05
+GOAL_LAMMPS_RATIO = 1.5  # LAMMPS gran/hertz/history's time over the reference's, same bed
 
 
 def settled_bed(n: int, settle: float, dt: float) -> dict:
@@ -152,16 +161,137 @@ def liggghts_timed(n: int, bed: dict, steps: int, dt: float, settle: float) -> d
     return dict(us_step=float(meta["us_per_step"]), contacts=contacts / n)
 
 
+LAMMPS = "lmp"  # Debian's `lammps` package (its GRANULAR package): apt-get install lammps
+# LAMMPS' two styles timed beside the reference: its fastest Hertz style and its general one
+LAMMPS_STYLES = ("gran/hertz/history", "granular")
+
+
+def lammps_input(style: str, p, settle_steps: int, steps: int) -> str:
+    """A LAMMPS deck for the bed in bed.data (written by lammps_timed): baseline_free_decay's
+    steel spheres and box (walls fixed at the box's rest position), gravity, dt, the
+    reference's skin and rebuild rule, fix nve/sphere; `settle_steps` untimed, then `steps`
+    timed (LAMMPS' Loop time of the second run).
+
+    gran/hertz/history: Fn = sqrt(Reff delta) (Kn delta - meff gamma_n vn), Ft likewise with
+    the history spring Kt and gamma_t, Coulomb cap xmu: Kn = 4/3 Y*, Kt = 8 G* give the
+    reference's stiffnesses; its dashpot grows as delta^(1/2), not the reference's delta^(1/4),
+    so gamma_n is set to match the reference's at a typical overlap of the bed (5e-9 m), the
+    cost being the question here, not the physics. granular: hertz/material with Tsuji's
+    damping from the restitution, Mindlin's history tangential (the reference's law, but for
+    the damping's form), the same walls."""
+    from reference_solver.restitution import beta_from_coefficient
+
+    E, nu = float(p.youngs[0]), float(p.poisson[0])
+    e, mu = p.restitution_pp, p.friction_pp
+    yeff = 1.0 / (2.0 * (1.0 - nu**2) / E)
+    geff = 1.0 / (2.0 * 2.0 * (2.0 - nu) * (1.0 + nu) / E)
+    r = float(p.radius[0])
+    m = float(p.mass[0])
+    reff, meff, delta = r / 2.0, m / 2.0, 5e-9
+    beta = abs(beta_from_coefficient(e))
+    gamma_n = 2.0 * math.sqrt(5.0 / 6.0) * beta * math.sqrt(2.0 * yeff / (meff * math.sqrt(reff * delta)))
+    if style == "gran/hertz/history":
+        pair = (
+            f"pair_style gran/hertz/history {4 / 3 * yeff:.6e} {8 * geff:.6e} {gamma_n:.6e} {gamma_n / 2:.6e} {mu} 1\n"
+        )
+        pair += "pair_coeff * *\n"
+        wall_law = f"hertz/history {4 / 3 * yeff:.6e} {8 * geff:.6e} {gamma_n:.6e} {gamma_n / 2:.6e} {mu} 1"
+    elif style == "granular":
+        law = f"hertz/material {E:.6e} {e} {nu} tangential mindlin NULL 1.0 {mu} damping tsuji"
+        pair = f"pair_style granular\npair_coeff * * {law}\n"
+        wall_law = f"granular {law}"
+    else:
+        raise ValueError(f"style={style!r}: must be one of {LAMMPS_STYLES}")
+    lx, ly, lz = p.box_size
+    x0 = p.box_x0
+    walls = "".join(
+        f"fix w{k} all wall/gran {wall_law} {plane} {lo:.9e} {hi:.9e}\n"
+        for k, (plane, lo, hi) in enumerate(
+            (("xplane", x0 - lx / 2, x0 + lx / 2), ("yplane", -ly / 2, ly / 2), ("zplane", 0.0, lz))
+        )
+    )
+    return (
+        "units si\natom_style sphere\nboundary f f f\nnewton off\ncomm_modify vel yes\n"
+        "read_data bed.data\n"
+        f"{pair}"
+        f"neighbor {SKIN_FRACTION * 2 * r:.6e} bin\nneigh_modify delay 0 every 1 check yes\n"
+        f"{walls}"
+        f"fix g all gravity {p.gravity} vector 0 0 -1\nfix i all nve/sphere\n"
+        f"timestep {p.dt:.6e}\n"
+        "compute ca all contact/atom\ncompute nc all reduce sum c_ca\n"
+        f"thermo_style custom step atoms c_nc\nthermo {max(1, steps)}\n"
+        f"run {settle_steps}\nrun {steps}\n"
+        "write_dump all custom final.dump id x y z radius modify sort id\n"
+    )
+
+
+def lammps_timed(n: int, bed: dict, steps: int, dt: float, settle_steps: int, style: str) -> dict:
+    """LAMMPS' Loop time per step of `steps` steps on the bed (after `settle_steps` untimed
+    ones under its own law), and its open contacts per sphere at the end: pairs from compute
+    contact/atom (each pair counted at both spheres), walls from the final positions."""
+    import subprocess
+
+    p = baseline_free_decay(n, dt=dt)
+    with tempfile.TemporaryDirectory(prefix="bench_reference_lammps_") as tmp:
+        d = Path(tmp)
+        lx, ly, lz = p.box_size
+        x0 = p.box_x0
+        rad, rho = p.radius, p.density
+        lines = [
+            "bed of bench_reference.py\n",
+            f"{n} atoms\n1 atom types\n",
+            f"{x0 - lx / 2:.9e} {x0 + lx / 2:.9e} xlo xhi\n{-ly / 2:.9e} {ly / 2:.9e} ylo yhi\n0 {lz:.9e} zlo zhi\n",
+            "\nAtoms # sphere\n\n",
+            *(
+                f"{k + 1} 1 {2 * rad[k]:.9e} {rho[k]:.9e} {x:.12e} {y:.12e} {z:.12e}\n"
+                for k, (x, y, z) in enumerate(bed["pos"])
+            ),
+            "\nVelocities\n\n",
+            *(
+                f"{k + 1} {v[0]:.12e} {v[1]:.12e} {v[2]:.12e} {w[0]:.12e} {w[1]:.12e} {w[2]:.12e}\n"
+                for k, (v, w) in enumerate(zip(bed["vel"], bed["omega"]))
+            ),
+        ]
+        (d / "bed.data").write_text("".join(lines))
+        (d / "in.bench").write_text(lammps_input(style, p, settle_steps, steps))
+        out = subprocess.run(
+            [LAMMPS, "-in", "in.bench", "-log", "log.lammps", "-screen", "none"], cwd=d, capture_output=True, text=True
+        )
+        log = (d / "log.lammps").read_text() if (d / "log.lammps").is_file() else ""
+        if out.returncode != 0:
+            raise RuntimeError(f"lammps ({style}) failed, rc {out.returncode}: {log[-2000:]}{out.stderr[-2000:]}")
+        lines = log.splitlines()
+        loops = [k for k, ln in enumerate(lines) if ln.startswith("Loop time of")]
+        seconds = float(lines[loops[-1]].split()[3])
+        # "97.6% CPU use with 1 MPI tasks x 1 OpenMP threads": its CPU time, as the reference's
+        cpu_use = [ln for ln in lines[loops[-1] :] if "% CPU use with" in ln]
+        cpu_seconds = seconds * float(cpu_use[0].split("%")[0]) / 100.0 if cpu_use else seconds
+        # the thermo line at the end of the timed run: step atoms c_nc
+        rows = [ln.split() for ln in log.splitlines() if ln.strip().split()[:1] == [str(settle_steps + steps)]]
+        pair_contacts = float(rows[-1][2]) / 2.0
+        final = np.loadtxt(d / "final.dump", skiprows=9)
+        x, y, z, r = final[:, 1], final[:, 2], final[:, 3], final[:, 4]
+        wall_contacts = sum(
+            int(np.count_nonzero(dist < r))
+            for dist in (x - (x0 - lx / 2), (x0 + lx / 2) - x, y + ly / 2, ly / 2 - y, z, lz - z)
+        )
+    return dict(
+        us_step=1e6 * cpu_seconds / steps,
+        wall_us_step=1e6 * seconds / steps,
+        contacts=(pair_contacts + wall_contacts) / n,
+    )
+
+
 def step_parts(n: int, bed: dict, dt: float, calls: int, repeat: int) -> dict:
-    """Where one serial step's time goes, in us: the whole step, the force pass (its pair
-    pass, and the rest: walls, gather, kick), the power samples of the tallies, and what is
-    left (drift, box, block sums). The kernels and structures are caught from the solver's
-    own run (make_stepper wrapped for its length), CPU time as the table's first column. The step is timed as `calls` steps in
-    one call; each part is called `calls` times from Python, less the cost of a call that
-    does nothing (run_steps of 0 steps: numba unboxing the structures, ~20-100 us, more
-    than a small bed's step). Fastest of `repeat` rounds. The force pass is called without
-    the kick (dth = 0) so that the bed stays as it is; the pairs are left out by setting
-    the list's length to 0 for the call."""
+    """Where one serial step's time goes, in us: the whole step and its parts, the pair
+    pass, the walls (with the gather and the closing half kick) and the power samples of the
+    tallies, and what is left (half kick and drift, box, neighbour check, trapezoid). The
+    kernels and structures are caught from the solver's own run (make_stepper wrapped for
+    its length), CPU time. The step is timed as `calls` steps in one call; each part is
+    called `calls` times from Python, less the cost of a call that does nothing (run_steps
+    of 0 steps: numba unboxing the structures, ~20-100 us, more than a small bed's step).
+    Fastest of `repeat` rounds. The walls are called without the kick (dth = 0) so that the
+    bed stays as it is."""
     import time
 
     caught: dict = {}
@@ -182,19 +312,14 @@ def step_parts(n: int, bed: dict, dt: float, calls: int, repeat: int) -> dict:
     finally:
         kernels.make_stepper = make
     kern = caught["kern"]
-    hold, bodies, nb, walls, prm, box, tallies = caught["state"]
-    npair = int(nb.meta[0])
-
-    def no_pairs():
-        nb.meta[0] = 0
-        kern.forces(dt, 0.0, hold, bodies, nb, walls, prm, box, tallies)
-        nb.meta[0] = npair
+    hold, bodies, nb, walls, pc, wc, prm, box, tallies = caught["state"]
+    state = caught["state"]
 
     calls_of = {
-        "call": lambda: kern.run_steps(0, hold, bodies, nb, walls, prm, box, tallies),
-        "forces": lambda: kern.forces(dt, 0.0, hold, bodies, nb, walls, prm, box, tallies),
-        "forces without pairs": no_pairs,
-        "powers": lambda: kern.sample_powers(hold, bodies, nb, prm, box, tallies, tallies.pnow),
+        "call": lambda: kern.run_steps(0, *state),
+        "pair pass": lambda: kern.pair_pass(dt, bodies, nb, pc, prm, tallies),
+        "walls": lambda: kern.wall_pass(dt, 0.0, bodies, nb, walls, wc, prm, box, tallies),
+        "powers": lambda: kern.sample_powers(hold, bodies, nb, pc, wc, prm, box, tallies, tallies.pnow),
     }
     for call in calls_of.values():  # compile the parts' own entry points untimed
         call()
@@ -202,16 +327,16 @@ def step_parts(n: int, bed: dict, dt: float, calls: int, repeat: int) -> dict:
     best["step"] = math.inf
     for _ in range(repeat):
         t0 = time.process_time()
-        kern.run_steps(calls, hold, bodies, nb, walls, prm, box, tallies)
+        kern.run_steps(calls, *state)
         best["step"] = min(best["step"], 1e6 * (time.process_time() - t0) / calls)
         for name, call in calls_of.items():
             t0 = time.process_time()
             for _ in range(calls):
                 call()
             best[name] = min(best[name], 1e6 * (time.process_time() - t0) / calls)
-    for name in ("forces", "forces without pairs", "powers"):
+    for name in ("pair pass", "walls", "powers"):
         best[name] -= best["call"]
-    return dict(best, pairs=npair, touching=int(np.count_nonzero(nb.active[:npair])))
+    return dict(best, pairs=int(nb.meta[0]), touching=int(pc.count.sum()), wall_contacts=int(wc.count.sum()))
 
 
 def fastest(runs: dict, repeat: int) -> dict:
@@ -250,12 +375,23 @@ def main(argv=None):
     )
     ap.add_argument("--liggghts-settle", type=float, default=0.002, help="LIGGGHTS' held settling on the bed (s)")
     ap.add_argument(
+        "--lammps",
+        action=argparse.BooleanOptionalAction,
+        default=bool(shutil.which(LAMMPS)),
+        help=f"also time LAMMPS' {' and '.join(LAMMPS_STYLES)} on each bed (default: when lmp is installed; "
+        "Debian's package `lammps`)",
+    )
+    ap.add_argument("--lammps-settle", type=int, default=2000, help="LAMMPS' untimed steps on the bed first")
+    ap.add_argument(
         "--parts",
         action=argparse.BooleanOptionalAction,
         default=True,
         help="print where a serial step's time goes at the --thread-sizes",
     )
     a = ap.parse_args(argv)
+    if not shutil.which(LAMMPS):
+        print(f"LAMMPS rows: no `{LAMMPS}` here; they need Debian's package lammps (apt-get install lammps)")
+        a.lammps = False
     for th in a.threads:  # compile (or load the cached kernels) untimed
         timed(10, settled_bed(10, 10 * a.dt, a.dt), 10, a.dt, th)
     print(
@@ -266,6 +402,9 @@ def main(argv=None):
     head += "".join(f" {f'wall us/step {th}t':>17}" for th in a.threads)
     if a.liggghts:
         head += f" {'LIGGGHTS us/(particle step)':>27} {'its contacts/particle':>21} {'LIGGGHTS/reference':>18}"
+    if a.lammps:
+        for style in LAMMPS_STYLES:
+            head += f" {f'LAMMPS {style} us/(p. step)':>36} {'its contacts/particle':>21} {'it/reference':>12}"
     print(head + f" {'peak RSS MB':>12}", flush=True)
     rows = []
     all_runs = []
@@ -279,8 +418,12 @@ def main(argv=None):
         jobs = {th: partial(timed, n, bed, steps, a.dt, th) for th in counts}
         if a.liggghts:
             jobs["liggghts"] = partial(liggghts_timed, n, bed, steps, a.dt, a.liggghts_settle)
+        if a.lammps:
+            for style in LAMMPS_STYLES:
+                jobs[style] = partial(lammps_timed, n, bed, steps, a.dt, a.lammps_settle, style)
         runs = fastest(jobs, a.repeat)
         lig = runs.pop("liggghts", None)
+        lmp = {style: runs.pop(style) for style in LAMMPS_STYLES if style in runs}
         all_runs.append(runs)
         one = runs[a.threads[0]]
         row = dict(
@@ -289,16 +432,26 @@ def main(argv=None):
             contacts=one["contacts"],
             wall={t: runs[t]["wall_us_step"] if t in runs else math.nan for t in a.threads},
             liggghts=lig,
+            lammps=lmp,
         )
         rows.append(row)
         line = f"{n:>9} {row['us_step']:>9.1f} {row['us_step'] / n:>19.4f} {row['contacts']:>18.2f}"
         line += "".join(f" {row['wall'][th]:>17.1f}" for th in a.threads)
         if lig:
             line += f" {lig['us_step'] / n:>27.4f} {lig['contacts']:>21.2f} {lig['us_step'] / row['us_step']:>17.2f}x"
+        for q in lmp.values():
+            line += f" {q['us_step'] / n:>36.4f} {q['contacts']:>21.2f} {q['us_step'] / row['us_step']:>11.2f}x"
         print(line + f" {resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024:>12.0f}", flush=True)
     print(
         f"(us columns: CPU time of the {a.threads[0]}-thread run; wall: elapsed time per thread count; "
-        f"fastest of {a.repeat} rounds" + ("; LIGGGHTS: its Loop time, one process)" if a.liggghts else ")")
+        f"fastest of {a.repeat} rounds"
+        + ("; LIGGGHTS: its Loop time, one process" if a.liggghts else "")
+        + (
+            f"; LAMMPS: the CPU time of its Loop time, one process, after {a.lammps_settle} untimed steps"
+            if a.lammps
+            else ""
+        )
+        + ")"
     )
     if a.parts:
         print("where one serial step's time goes (us; fastest of the rounds, 100 calls each, less a call's cost):")
@@ -306,17 +459,18 @@ def main(argv=None):
             if n not in a.sizes:
                 continue
             q = step_parts(n, beds[n], a.dt, 100, a.repeat)
-            pair = q["forces"] - q["forces without pairs"]
-            rest = q["step"] - q["forces"] - q["powers"]
+            pair = q["pair pass"]
+            rest = q["step"] - pair - q["walls"] - q["powers"]
             print(
                 f"  {n} spheres: step {q['step']:.0f} = pair pass {pair:.0f} ({q['touching']} touching of "
                 f"{q['pairs']} listed pairs: {1e3 * pair / q['touching']:.0f} ns per touching pair) "
-                f"+ walls, gather and kick {q['forces without pairs']:.0f} + power samples {q['powers']:.0f} "
-                f"+ drift and the rest {rest:.0f}"
+                f"+ walls, gather and closing kick {q['walls']:.0f} ({q['wall_contacts']} wall contacts) "
+                f"+ power samples {q['powers']:.0f} + half kick, drift and the rest {rest:.0f}"
             )
             print(
-                f"  without any pair pass: {(q['step'] - pair) / n:.4f} us per particle-step "
-                f"(goal <= {GOAL_US_PER_PARTICLE_STEP} with the pairs)"
+                f"  all but the pair pass: {(q['step'] - pair) / n:.4f} us per particle-step "
+                f"(goal <= {GOAL_REST_US_PER_PARTICLE_STEP}); the pair pass and its power samples: "
+                f"{(pair + q['powers']) / n:.4f}"
             )
     layers = {r["layer"] for runs_n in all_runs for r in runs_n.values() if r["layer"]}
     if layers:
@@ -331,6 +485,13 @@ def main(argv=None):
                 f"      LIGGGHTS on the same bed: {lig7['us_step'] / 7000:.4f} us per particle-step, "
                 f"{lig7['us_step'] / by_n[7000]['us_step']:.2f}x the reference's time"
             )
+        for style, q in by_n[7000]["lammps"].items():
+            ratio = q["us_step"] / by_n[7000]["us_step"]
+            goal = f" (goal >= {GOAL_LAMMPS_RATIO})" if style == "gran/hertz/history" else ""
+            print(
+                f"      LAMMPS {style} on the same bed: {q['us_step'] / 7000:.4f} us per particle-step, "
+                f"{ratio:.2f}x the reference's time{goal}"
+            )
     if 1 in a.threads and 2 in a.threads:
         for r in rows:
             if r["n"] not in a.thread_sizes:
@@ -340,7 +501,7 @@ def main(argv=None):
     if len(rows) >= 2:
         lo, hi = rows[0], rows[-1]
         k = math.log(hi["us_step"] / lo["us_step"]) / math.log(hi["n"] / lo["n"])
-        print(f"goal: cost exponent from {lo['n']} to {hi['n']} spheres: {k:.3f} (goal <= {GOAL_EXPONENT})")
+        print(f"cost exponent from {lo['n']} to {hi['n']} spheres: {k:.3f}")
         if lo["liggghts"] and hi["liggghts"]:
             kl = math.log(hi["liggghts"]["us_step"] / lo["liggghts"]["us_step"]) / math.log(hi["n"] / lo["n"])
             print(f"      LIGGGHTS' on the same beds: {kl:.3f}")
