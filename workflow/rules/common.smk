@@ -240,6 +240,11 @@ def engine_threads(wildcards):
     return get_engine(wildcards.engine).cores(engine_options(wildcards))
 
 
+def native_overlap(engine):
+    """Whether the engine's traces always hold max_overlap_ratio (Capabilities.native_overlap)."""
+    return get_engine(engine).capabilities.native_overlap
+
+
 def mpi_tasks(wildcards):
     """MPI processes of a run (Engine.ranks: 1 unless the engine runs under mpirun)."""
     return get_engine(wildcards.engine).ranks(engine_options(wildcards))

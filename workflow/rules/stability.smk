@@ -17,11 +17,6 @@ STAB_RUNS = stability_study.runs(list(STAB_CASES.values()), STAB.get("engines", 
 STAB_RUN = "results/stability/{case}/{engine}"
 
 
-def native_overlap(engine):
-    """Whether the engine's traces always hold max_overlap_ratio (Capabilities.native_overlap)."""
-    return get_engine(engine).capabilities.native_overlap
-
-
 rule run_stability_case:
     output:
         trace=f"{STAB_RUN}/trace.csv",
