@@ -99,6 +99,7 @@ def _checked_value(parse: Callable[[str], N], kind: str, ok: Callable[[N], bool]
 _threshold = _checked_value(
     float, "a number", lambda v: math.isfinite(v) and 0 < v < 1, "a fraction of the initial amplitude in (0, 1)"
 )
+_nonnegative_int = _checked_value(int, "an integer", lambda v: v >= 0, ">= 0")
 
 
 def _output_folder(path: str, scene: str | None = None, engine: str | None = None) -> Path:
@@ -294,6 +295,8 @@ def cmd_render(args: argparse.Namespace) -> int:
 
 
 def cmd_run(args: argparse.Namespace) -> int:
+    if args.seeds is not None:
+        return _run_seeds(args)
     from damper_analysis.runner import run_scene
     from damper_analysis.studies.validation import validate
 
@@ -307,6 +310,49 @@ def cmd_run(args: argparse.Namespace) -> int:
         _print_json(m)
     else:
         _print_metrics(m)
+    return OK
+
+
+def _run_seeds(args: argparse.Namespace) -> int:
+    """`damper run --seeds S1 S2 ...`: the seeds of the case in this process (the start-up
+    paid once), one ordinary run folder a seed (--output with {seed} in it), each as
+    `damper run --set particles.seed=S` writes it. Every scene and folder is checked before
+    the first run; a failed run keeps its log and the others go on; the exit code is the
+    first failure's."""
+    from damper_analysis.runner import run_batch, seed_runs
+    from damper_analysis.studies.validation import validate
+
+    materials = getattr(args, "materials", None)
+    if materials is not None and not Path(materials).is_file():
+        raise UsageError(f"--materials {materials}: no such file")
+    if len(args.seeds) > 1 and "{seed}" not in args.output:
+        raise UsageError(f"--output {args.output}: must hold {{seed}} with several --seeds (one folder a seed)")
+    runs = seed_runs(args.scene, args.seeds, args.output, _overrides(args.set), materials=materials)
+    options = _engine_options(args)
+    for run in runs:
+        validate(run.scene, args.engine, options)
+        _output_folder(str(run.outdir), args.scene, args.engine)
+    quiet = args.quiet
+    run_batch(
+        runs,
+        args.engine,
+        progress=lambda run: ProgressBar(
+            f"{run.scene.name} seed {run.scene.particles.seed} on {args.engine}", not quiet
+        ),
+        **options,
+    )
+    finished = {r.scene.particles.seed: (r.outdir, r.metrics) for r in runs if r.metrics is not None}
+    if args.json:
+        _print_json({str(seed): m for seed, (_, m) in finished.items()})
+    else:
+        for seed, (outdir, m) in finished.items():
+            print(f"seed {seed} ({outdir}):")
+            _print_metrics(m)
+    failed = [(r.scene.particles.seed, r.error) for r in runs if r.error is not None]
+    for seed, err in failed:
+        print(f"damper: seed {seed}: {_one_line(err)}", file=sys.stderr)
+    if failed:
+        raise failed[0][1]
     return OK
 
 
@@ -503,6 +549,14 @@ def parser() -> argparse.ArgumentParser:
         _engine_flags(sp, ("input", "run") if name == "run" else ("input",))
         if name == "run":
             sp.add_argument("--quiet", "-q", action="store_true", help="no progress line")
+            sp.add_argument(
+                "--seeds",
+                type=_nonnegative_int,
+                nargs="+",
+                metavar="SEED",
+                help="run the case once per packing seed in this one process (--output with {seed} in it, "
+                "one ordinary run folder a seed, as --set particles.seed=SEED writes it)",
+            )
             json_arg(sp)
         sp.set_defaults(func=func)
     sp = sub.add_parser("metrics", help="(re)compute the metrics of a finished run")
