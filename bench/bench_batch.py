@@ -90,6 +90,10 @@ def main(argv=None):
             key = (s, c)
             b0, a0 = best.get(key, (float("inf"), float("inf")))
             best[key] = (min(b0, before), min(a0, after))
+            n_seeds = len(a.seeds)
+            print(
+                f"  {s}/{c}: {before / n_seeds:.2f} CPU-s a run alone, {after / n_seeds:.2f} in the batch", flush=True
+            )
     n = len(a.seeds)
     print(f"{'study/case':>14} {'before CPU-s/run':>17} {'after CPU-s/run':>16} {'ratio':>6}")
     for (s, c), (before, after) in best.items():
