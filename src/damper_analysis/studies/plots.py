@@ -170,7 +170,8 @@ def table2_plot(summary: pd.DataFrame, info: dict, engines: list[str], out: str 
         x0 += n + 0.8
     ax.set_ylabel("decay time (s)")
     ax.set_ylim(bottom=0)
-    ax.legend(fontsize=7, loc="upper left", ncol=2)
+    # beside the axes, not on them: inside, it covered the resin points (the longest times)
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
     ax.set_title("Table 2 side by side (* fitted case; the others are predictions)", fontsize=9, pad=16)
     _save(fig, out)
 
