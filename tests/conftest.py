@@ -1,13 +1,24 @@
 """Shared fixtures: paths to the example scenes, and a loader with overrides; the
-`requires_engine` mark.
+`requires_engine` mark; the tiny pipeline run once for the session; the grouping of tests
+for pytest-xdist.
 
 `@pytest.mark.requires_engine("liggghts")` (one or more executables) skips a test whose
 engine is not installed, saying so, on a workstation; in CI (the `CI` environment variable
 set, as `.ci/run` does) a missing engine is a failure: a CI that stays green because its
-engine tests were skipped would hide exactly the coverage it exists for."""
+engine tests were skipped would hide exactly the coverage it exists for.
 
+Parallel runs (`pytest -n 2`, as scripts/test.sh runs it, `--dist loadgroup`): the tests
+that share a fixture wider than one test (a module's engine ensemble, the session's tiny
+pipeline, the Slurm cluster) are put in one xdist group, so that they run on one worker
+and the fixture is built once, never twice at the same time on two workers."""
+
+from __future__ import annotations
+
+import inspect
 import os
 import shutil
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -15,6 +26,8 @@ import yaml
 
 ROOT = Path(__file__).resolve().parents[1]
 SCENES = ROOT / "config" / "scenes"
+SNAKEMAKE = str(Path(sys.executable).with_name("snakemake"))
+TINY = ROOT / ".test" / "config" / "config.yaml"
 
 
 def in_ci() -> bool:
@@ -32,6 +45,9 @@ def pytest_configure(config):
         "requires_engine(*executables): the test runs these programs; skipped when one is missing, "
         "a failure in CI (CI set)",
     )
+    # pytest-xdist's own mark, set below on the tests that share a fixture; declared here too
+    # so that a run without the plugin (-p no:xdist) does not warn about it
+    config.addinivalue_line("markers", "xdist_group(name): tests that run on one xdist worker")
 
 
 @pytest.hookimpl(tryfirst=True)  # before any fixture of the test is set up
@@ -45,6 +61,51 @@ def pytest_runtest_setup(item):
         pytest.skip(f"{', '.join(missing)} not installed")
 
 
+# --- the grouping for pytest-xdist --------------------------------------------------------------
+
+
+def _shared_fixtures(item) -> list[str]:
+    """The fixtures of this project wider than one test that `item` uses (directly or
+    through another fixture), named by where they are defined."""
+    info = getattr(item, "_fixtureinfo", None)
+    if info is None:
+        return []
+    names = []
+    for name, defs in info.name2fixturedefs.items():
+        fixture = defs[-1]
+        if fixture.scope == "function":
+            continue
+        source = Path(inspect.getfile(fixture.func)).resolve()
+        if source.is_relative_to(ROOT / "tests"):  # not pytest's own (tmp_path_factory, ...)
+            names.append(f"{source.stem}.{name}")
+    return names
+
+
+@pytest.hookimpl(tryfirst=True)
+def pytest_collection_modifyitems(config, items):
+    """Tests that share a fixture wider than one test go into one xdist group (the
+    connected components of 'uses the same fixture'), named after its first fixture."""
+    parent: dict[str, str] = {}
+
+    def find(k: str) -> str:
+        while parent.setdefault(k, k) != k:
+            parent[k] = parent[parent[k]]
+            k = parent[k]
+        return k
+
+    uses = {item.nodeid: _shared_fixtures(item) for item in items}
+    for names in uses.values():
+        for other in names[1:]:
+            parent[find(other)] = find(names[0])
+    for item in items:
+        names = uses[item.nodeid]
+        if names and not any(m.name == "xdist_group" for m in item.iter_markers()):
+            item.add_marker(pytest.mark.xdist_group(find(names[0])))
+
+
+# --- fixtures -------------------------------------------------------------------------------------
+
+
 @pytest.fixture
 def scene_data():
     """The raw YAML of an example scene, as a mutable dict."""
@@ -53,3 +114,71 @@ def scene_data():
         return yaml.safe_load((SCENES / f"{name}.yaml").read_text())
 
     return load
+
+
+def snakemake(
+    workdir: Path, *args: str, configfile: Path | None = None, timeout: float = 600
+) -> subprocess.CompletedProcess:
+    """The pipeline in `workdir` (its outputs there, never in the repository) with the
+    local profile on 2 cores."""
+    cmd = [SNAKEMAKE, "-s", str(ROOT / "Snakefile"), "--directory", str(workdir)]
+    cmd += ["--profile", str(ROOT / "profiles" / "default")]
+    if configfile is not None:
+        cmd += ["--configfile", str(configfile)]
+    cmd += ["--cores", "2"]  # after --configfile, which takes several values
+    return subprocess.run(cmd + list(args), capture_output=True, text=True, timeout=timeout)
+
+
+def tiny_config(work: Path) -> Path:
+    """The tiny config (.test/config/config.yaml) as the tests run it. In CI (CI set)
+    skip_unavailable_engines is off: an engine that cannot run fails the pipeline instead
+    of silently leaving the summary."""
+    cfg = yaml.safe_load(TINY.read_text())
+    if in_ci():
+        cfg["skip_unavailable_engines"] = False
+    path = work / "tiny_config.yaml"
+    path.write_text(yaml.safe_dump(cfg, sort_keys=False))
+    return path
+
+
+# The targets of the tiny pipeline and the engines each needs beyond the reference: rule
+# all (every stage), the hypothesis study, the forced study (every engine, whatever
+# skip_unavailable_engines says).
+TINY_TARGETS = {"all": (), "hypotheses": (), "forced": ("liggghts", "yade")}
+
+
+@pytest.fixture(scope="session")
+def tiny_pipeline(tmp_path_factory) -> Path:
+    """The tiny config run once for the whole session, every target in one Snakemake run in
+    one directory (so that what the targets share runs once and the 2 cores stay busy),
+    then its report; the working directory. A target whose engines are missing on a
+    workstation is left out (its tests skip on requires_engine; in CI they fail)."""
+    work = tmp_path_factory.mktemp("tiny_pipeline")
+    config = tiny_config(work)
+    targets = [t for t, needs in TINY_TARGETS.items() if in_ci() or not missing_executables(*needs)]
+    run = snakemake(work, *targets, configfile=config, timeout=1800)
+    (work / "snakemake.log").write_text(run.stdout + run.stderr)
+    assert run.returncode == 0, (run.stdout + run.stderr)[-5000:]
+    report = snakemake(work, "--report", "report.html", configfile=config)
+    assert report.returncode == 0, report.stderr[-3000:]
+    return work
+
+
+# The default config's dry runs, once for the session (each parses the whole plan, ~1,300 jobs):
+# `all` alone (so that what is not part of it shows), and the other targets together (their
+# rules are disjoint: each test reads the jobs of its own rules).
+DEFAULT_CONFIG = ROOT / "config" / "config.yaml"
+DEFAULT_PLANS = {"all": (), "targets": ("accuracy", "hypotheses", "forced", "stability")}
+
+
+@pytest.fixture(scope="session")
+def default_plan(tmp_path_factory) -> dict[str, str]:
+    """{'all': the plan of rule all, 'targets': the plan of the other targets} of the
+    default config, as Snakemake prints them (`-n`)."""
+    work = tmp_path_factory.mktemp("default_plan")
+    plans = {}
+    for key, targets in DEFAULT_PLANS.items():
+        out = snakemake(work, "-n", *targets, configfile=DEFAULT_CONFIG)
+        assert out.returncode == 0, out.stderr[-3000:]
+        plans[key] = out.stdout + out.stderr
+    return plans

@@ -88,8 +88,8 @@ def test_bad_study_input_is_refused_naming_the_field(change, words, tmp_path):
     assert all(w in str(err.value) for w in words), str(err.value)
 
 
-def test_target_plans_every_run_and_is_not_part_of_rule_all(tmp_path):
-    text = snakemake(tmp_path, REPO / "config" / "config.yaml", "-n", "forced")
+def test_target_plans_every_run_and_is_not_part_of_rule_all(default_plan, tmp_path):
+    text = default_plan["targets"]
     study = load_study(FULL)
     assert planned(text, "forced_run_case") == len(study.runs()) + len(study.resonance_runs()) == 70
     assert planned(text, "forced_figure") == planned(text, "forced_resonance_figure") == 1
@@ -104,8 +104,8 @@ def test_target_plans_every_run_and_is_not_part_of_rule_all(tmp_path):
 @pytest.mark.engine
 @pytest.mark.slow
 @pytest.mark.requires_engine("liggghts", "yade")
-def test_tiny_forced_study_on_every_engine(tmp_path):
-    snakemake(tmp_path, TINY_CONFIG, "forced")
+def test_tiny_forced_study_on_every_engine(tiny_pipeline):
+    tmp_path = tiny_pipeline
     runs = pd.read_csv(tmp_path / "results" / "forced" / "runs.csv")
     assert len(runs) == 2 * 3 and set(runs["engine"]) == {"reference", "liggghts", "yade"}
     assert (tmp_path / "results" / "report" / "forced_response.png").stat().st_size > 10_000

@@ -11,7 +11,9 @@ import numpy as np
 import pandas as pd
 import pytest
 import yaml
-from test_workflow import REPO, TINY, planned_jobs, snakemake
+from conftest import ROOT as REPO
+from conftest import TINY
+from test_workflow import planned_jobs
 
 from damper_analysis.studies import hypotheses as H
 from damper_analysis.studies.thresholds import threshold_orders
@@ -211,12 +213,9 @@ def test_no_order_is_read_at_a_threshold_a_case_did_not_reach():
     assert t.loc["fit_decay_time", "extrapolated"] == pytest.approx(2 / 3)
 
 
-def test_hypotheses_target_plans_every_set_case_and_seed(tmp_path, hs):
-    out = snakemake(tmp_path, "-n", "hypotheses", configfile=REPO / "config" / "config.yaml")
-    assert out.returncode == 0, out.stderr[-3000:]
-    planned = {
-        (j["hset"], j["study"], j["case"], j["engine"], j["seed"]) for j in planned_jobs(out.stdout, "hyp_run_case")
-    }
+def test_hypotheses_target_plans_every_set_case_and_seed(default_plan, hs):
+    plan = default_plan["targets"]
+    planned = {(j["hset"], j["study"], j["case"], j["engine"], j["seed"]) for j in planned_jobs(plan, "hyp_run_case")}
     expected = {(n, st, c, e, str(seed)) for n in hs.sets for st, c, e, seed in hs.run_keys(n)}
     assert planned == expected
     # every set's every case runs on every seed of the study
@@ -225,16 +224,14 @@ def test_hypotheses_target_plans_every_set_case_and_seed(tmp_path, hs):
             for c in study.cases:
                 owner = s.owner(st, c)
                 assert {(owner, st, c, "reference", str(seed)) for seed in hs.seeds} <= planned, (n, st, c)
-    cal = {(j["hset"], j["study"]) for j in planned_jobs(out.stdout, "hyp_calibrate")}
+    cal = {(j["hset"], j["study"]) for j in planned_jobs(plan, "hyp_calibrate")}
     assert cal == set(hs.calibrations())
 
 
 @pytest.mark.slow
 @pytest.mark.engine
-def test_tiny_hypothesis_study_end_to_end(tmp_path):
-    run = snakemake(tmp_path, "hypotheses", configfile=TINY, timeout=1200)
-    assert run.returncode == 0, (run.stdout + run.stderr)[-5000:]
-    root = tmp_path / "results" / "hypotheses"
+def test_tiny_hypothesis_study_end_to_end(tiny_pipeline):
+    root = tiny_pipeline / "results" / "hypotheses"
     cfg = yaml.safe_load(TINY.read_text())
     hs = H.load_hypotheses(REPO / cfg["hypotheses"]["study"], cfg["overrides"])
     scores = pd.read_csv(root / "scores.csv")

@@ -10,38 +10,17 @@ import math
 import re
 import shutil
 import subprocess
-import sys
 from pathlib import Path
 
 import pandas as pd
 import pytest
 import yaml
-from conftest import in_ci
+from conftest import ROOT, SNAKEMAKE, TINY, in_ci, snakemake
 
 from damper_analysis.studies.tables import study_table
 
-REPO = Path(__file__).resolve().parents[1]
-SNAKEMAKE = str(Path(sys.executable).with_name("snakemake"))
-TINY = REPO / ".test" / "config" / "config.yaml"
+REPO = ROOT
 BASELINE = REPO / "config" / "scenes" / "baseline.yaml"
-
-
-def snakemake(
-    workdir: Path, *args: str, configfile: Path | None = None, timeout: float = 600
-) -> subprocess.CompletedProcess:
-    cmd = [
-        SNAKEMAKE,
-        "-s",
-        str(REPO / "Snakefile"),
-        "--directory",
-        str(workdir),
-        "--profile",
-        str(REPO / "profiles" / "default"),
-    ]
-    if configfile is not None:
-        cmd += ["--configfile", str(configfile)]
-    cmd += ["--cores", "2"]  # after --configfile, which takes several values
-    return subprocess.run(cmd + list(args), capture_output=True, text=True, timeout=timeout)
 
 
 def planned_jobs(output: str, rule: str) -> list[dict]:
@@ -60,9 +39,7 @@ def test_lint_reports_nothing():
     assert "Congratulations, your workflow is in a good condition!" in out.stdout + out.stderr
 
 
-def test_dry_run_plans_every_case_of_the_default_config(tmp_path):
-    out = snakemake(tmp_path, "-n", configfile=REPO / "config" / "config.yaml")
-    assert out.returncode == 0, out.stderr[-3000:]
+def test_dry_run_plans_every_case_of_the_default_config(default_plan):
     cfg = yaml.safe_load((REPO / "config" / "config.yaml").read_text())
     table = study_table(REPO / cfg["studies"][0])
     limit = cfg.get("engine_seeds") or {}
@@ -74,18 +51,18 @@ def test_dry_run_plans_every_case_of_the_default_config(tmp_path):
         for e in cfg["engines"]
         for seed in seeds[e]
     }
-    planned = {(j["study"], j["case"], j["engine"], j["seed"]) for j in planned_jobs(out.stdout, "run_case")}
+    planned = {(j["study"], j["case"], j["engine"], j["seed"]) for j in planned_jobs(default_plan["all"], "run_case")}
     paper = {k for k in planned if k[0] in table.studies}
     assert paper == expected
     # The accuracy study is its own target, not part of rule all (issue 13: it was 2/3 of
     # the default run's CPU); the target plans every setting x engine x seed.
     acc = cfg["accuracy"]
     assert acc["enabled"] is False and planned == paper
-    acc_out = snakemake(tmp_path, "-n", "accuracy", configfile=REPO / "config" / "config.yaml")
-    assert acc_out.returncode == 0, acc_out.stderr[-3000:]
     acc_table = study_table(REPO / acc["study"])
     acc_seeds = {e: acc["seeds"][: (acc.get("engine_seeds") or {}).get(e, len(acc["seeds"]))] for e in acc["engines"]}
-    assert {(j["study"], j["case"], j["engine"], j["seed"]) for j in planned_jobs(acc_out.stdout, "run_case")} == {
+    assert {
+        (j["study"], j["case"], j["engine"], j["seed"]) for j in planned_jobs(default_plan["targets"], "run_case")
+    } == {
         (s, c, e, str(seed))
         for s, st in acc_table.studies.items()
         for c in st.cases
@@ -101,27 +78,16 @@ def test_dry_run_plans_every_case_of_the_default_config(tmp_path):
     for engine in cfg["engines"]:
         assert {k[3] for k in paper if k[2] == engine} == {str(x) for x in cfg["seeds"]}, engine
     assert len({k[3] for k in paper if k[2] == "yade"}) >= 3
-    assert {j["study"] for j in planned_jobs(out.stdout, "calibrate")} == set(table.studies)
+    assert {j["study"] for j in planned_jobs(default_plan["all"], "calibrate")} == set(table.studies)
     # the single drops, and each oblique impact on each target with and without friction
     # (issue 12), on every engine
     obl = cfg["verification"]["oblique"]
     assert set(obl["targets"]) == {"wall", "sphere"}
     oblique = 2 * len(obl["angles"]) * len(obl["targets"])
-    assert len(planned_jobs(out.stdout, "run_verification")) == (
+    assert len(planned_jobs(default_plan["all"], "run_verification")) == (
         len(cfg["verification"]["restitution"]) + oblique
     ) * len(cfg["engines"])
-    assert len(planned_jobs(out.stdout, "oblique_table")) == 1
-
-
-def tiny_config(work: Path) -> Path:
-    """The tiny config as the test runs it. In CI (CI set) skip_unavailable_engines is off:
-    an engine that cannot run fails the pipeline instead of silently leaving the summary."""
-    cfg = yaml.safe_load(TINY.read_text())
-    if in_ci():
-        cfg["skip_unavailable_engines"] = False
-    path = work / "tiny_config.yaml"
-    path.write_text(yaml.safe_dump(cfg, sort_keys=False))
-    return path
+    assert len(planned_jobs(default_plan["all"], "oblique_table")) == 1
 
 
 def expected_engines(cfg: dict) -> set[str]:
@@ -132,16 +98,10 @@ def expected_engines(cfg: dict) -> set[str]:
     return {e for e in cfg["engines"] if e == "reference" or shutil.which(e) is not None}
 
 
-@pytest.fixture(scope="module")
-def tiny(tmp_path_factory):
-    """The tiny config run end to end, and its report."""
-    work = tmp_path_factory.mktemp("tiny")
-    config = tiny_config(work)
-    run = snakemake(work, configfile=config, timeout=900)
-    assert run.returncode == 0, (run.stdout + run.stderr)[-5000:]
-    report = snakemake(work, "--report", "report.html", configfile=config)
-    assert report.returncode == 0, report.stderr[-3000:]
-    return work
+@pytest.fixture
+def tiny(tiny_pipeline):
+    """The tiny config run end to end (tests/conftest.py: once for the session), and its report."""
+    return tiny_pipeline
 
 
 def ran_config(work: Path) -> dict:
@@ -166,11 +126,19 @@ def test_tiny_pipeline_summary(tiny):
     assert ((summary["decay_time_mean"] > 0) & (summary["decay_time_mean"] < duration)).all()
     for col in ["decay_time_std", "reference_mean", "difference", "tolerance", "frac_damper", "us_per_step"]:
         assert summary[col].map(math.isfinite).all(), col
-    assert summary["trend_matches_paper"].isin([True, False]).all()
     assert set(summary["role"]) == {"fitted", "predicted"}
+    runs = pd.read_csv(tiny / "results" / "summary" / "runs.csv")
+    # The trend is the order of the cases by their seed-mean decay time against the order
+    # of the paper's values, recomputed here by hand from runs.csv for every study x engine
+    # (both answers occur on this box: a rule that said always yes or always no fails).
+    means = runs.groupby(["study", "engine", "case"])["decay_time"].mean()
+    for (study, engine), rows in summary.groupby(["study", "engine"]):
+        paper = table.studies[study].cases
+        mine = means.loc[(study, engine)]
+        expected_match = sorted(mine.index, key=mine.get) == sorted(mine.index, key=lambda c: paper[c].paper_simulated)
+        assert (rows["trend_matches_paper"] == expected_match).all(), (study, engine, mine.to_dict())
     # The agreement columns are the crosscheck rule applied to the runs, recomputed here by
     # hand from runs.csv: |mean_E - mean_R| <= max(z SE, floor mean_R).
-    runs = pd.read_csv(tiny / "results" / "summary" / "runs.csv")
     z, floor = cfg["crosscheck"]["z"], cfg["crosscheck"]["floor"]
     by_case = runs.groupby(["study", "case", "engine"])["decay_time"]
     for _, row in summary.iterrows():

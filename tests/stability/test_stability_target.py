@@ -41,17 +41,17 @@ def planned(text: str, rule: str) -> int:
     return int(found.group(1)) if found else 0
 
 
-def test_target_plans_every_case_on_every_engine_it_lists(tmp_path):
+def test_target_plans_every_case_on_every_engine_it_lists(default_plan):
     engines = yaml.safe_load((REPO / "config" / "config.yaml").read_text())["stability"]["engines"]
     expected = sum(1 for c in load_cases() for e in engines if e in c.engines)
     assert expected >= 28  # nine cases on three engines, ten_thousand on the reference only
-    text = dry_run(tmp_path, "stability")
+    text = default_plan["targets"]
     assert planned(text, "run_stability_case") == expected
     assert planned(text, "stability_table") == 1
 
 
-def test_target_is_not_part_of_rule_all(tmp_path):
-    text = dry_run(tmp_path)  # the default target
+def test_target_is_not_part_of_rule_all(default_plan):
+    text = default_plan["all"]
     assert planned(text, "all") == 1 and planned(text, "run_stability_case") == 0
 
 
