@@ -156,7 +156,7 @@ def tiny_pipeline(tmp_path_factory) -> Path:
     work = tmp_path_factory.mktemp("tiny_pipeline")
     config = tiny_config(work)
     targets = [t for t, needs in TINY_TARGETS.items() if in_ci() or not missing_executables(*needs)]
-    run = snakemake(work, *targets, configfile=config, timeout=1800)
+    run = snakemake(work, *targets, configfile=config, timeout=3600)  # the three targets of before: 2,700 s
     (work / "snakemake.log").write_text(run.stdout + run.stderr)
     assert run.returncode == 0, (run.stdout + run.stderr)[-5000:]
     report = snakemake(work, "--report", "report.html", configfile=config)
