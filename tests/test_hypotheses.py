@@ -5,14 +5,16 @@ seed), and the tiny version end to end on the real engines."""
 from __future__ import annotations
 
 import dataclasses
+import itertools
 import math
+import shutil
 
 import numpy as np
 import pandas as pd
 import pytest
 import yaml
 from conftest import ROOT as REPO
-from conftest import TINY
+from conftest import TINY, in_ci
 from test_workflow import planned_jobs
 
 from damper_analysis.studies import hypotheses as H
@@ -235,17 +237,38 @@ def test_tiny_hypothesis_study_end_to_end(tiny_pipeline):
     cfg = yaml.safe_load(TINY.read_text())
     hs = H.load_hypotheses(REPO / cfg["hypotheses"]["study"], cfg["overrides"])
     scores = pd.read_csv(root / "scores.csv")
-    engines = {"reference"} | ({"liggghts"} if "liggghts" in set(scores["engine"]) else set())
+    # every set x study x measure on every engine the set names that this machine runs (in
+    # CI every one: a missing engine fails there, tests/conftest.py)
+    runnable = {e for e in ("reference", "liggghts", "yade") if e == "reference" or in_ci() or shutil.which(e)}
     expected = {
         (n, st, e, m)
         for n in hs.sets
         for st in hs.set(n).studies
         for e in hs.engines_of(n)
-        if e in engines
+        if e in runnable
         for m in H.MEASURES
     }
     assert set(zip(scores["set"], scores["study"], scores["engine"], scores["measure"])) == expected
-    assert scores["kendall_tau"].between(-1, 1).all() and scores["p_order"].between(0, 1).all()
+    # Kendall's tau recomputed by hand from runs.csv: the order of the seed means against
+    # the paper's, (concordant - discordant) pairs over all pairs, on the rows whose every
+    # case has a value on every seed and a paper value of its own (no convention for ties)
+    all_runs = pd.read_csv(root / "runs.csv")
+    checked = 0
+    for _, r in scores.iterrows():
+        g = all_runs[
+            (all_runs["set"] == r["set"]) & (all_runs["study"] == r["study"]) & (all_runs["engine"] == r["engine"])
+        ]
+        means = g.groupby("case")[H.MEASURES[r["measure"]]].mean()
+        if g[H.MEASURES[r["measure"]]].isna().any() or len(means) < 2:
+            continue
+        paper = {c: hs.set(r["set"]).studies[r["study"]].cases[c].paper_simulated for c in means.index}
+        if len(set(paper.values())) < len(paper):
+            continue  # a tie in the paper (sweep points of one case): its order is a convention
+        pairs = list(itertools.combinations(means.index, 2))
+        s = sum(np.sign(means[a] - means[b]) * np.sign(paper[a] - paper[b]) for a, b in pairs)
+        assert r["kendall_tau"] == pytest.approx(s / len(pairs), abs=1e-12), r.to_dict()
+        checked += 1
+    assert checked >= len(scores) // 2, f"only {checked} of {len(scores)} score rows had every value"
     verdicts = pd.read_csv(root / "verdicts.csv")
     assert set(verdicts.loc[verdicts["test"] == "overall", "set"]) == set(hs.sets)
     assert verdicts["verdict"].isin(["supported", "refuted", "not resolved", "not run", "not scored"]).all()

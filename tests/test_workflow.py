@@ -130,7 +130,8 @@ def test_tiny_pipeline_summary(tiny):
     runs = pd.read_csv(tiny / "results" / "summary" / "runs.csv")
     # The trend is the order of the cases by their seed-mean decay time against the order
     # of the paper's values, recomputed here by hand from runs.csv for every study x engine
-    # (both answers occur on this box: a rule that said always yes or always no fails).
+    # (on this box every study's order matches the paper's, measured: a rule that answered
+    # no here would fail).
     means = runs.groupby(["study", "engine", "case"])["decay_time"].mean()
     for (study, engine), rows in summary.groupby(["study", "engine"]):
         paper = table.studies[study].cases
@@ -153,8 +154,9 @@ def test_tiny_pipeline_summary(tiny):
         assert row["agrees_with_reference"], row.to_string()
     # The energy balance of every run, per engine, at ~10x its measured residual: the
     # reference's tallies are exact to O(dt^2) (measured <= 3.2e-7); LIGGGHTS' residual is
-    # its box balance (<= 9.9e-5); YADE's its O(dt) tallies (<= 2.0e-3).
-    tolerance = {"reference": 3e-6, "liggghts": 1e-3, "yade": 2e-2}
+    # its box balance (<= 9.9e-5); YADE's its second-order tallies (<= 5.1e-4, with the
+    # mid-step term; the first-order ones alone gave 2.0e-3).
+    tolerance = {"reference": 3e-6, "liggghts": 1e-3, "yade": 5e-3}
     for engine, worst in summary.groupby("engine")["balance_residual_max"].max().items():
         assert worst < tolerance[engine], (engine, worst)
 
