@@ -1,6 +1,10 @@
 """The tangential laws without a spring (the paper's eq. 4 `viscous_coulomb` and eq. 2
-`coulomb`, model.scene TANGENTIAL_LAWS): the scene option's validation, and an engine
-without the law refusing it before anything is written."""
+`coulomb`, model.scene TANGENTIAL_LAWS): the scene option's validation, an engine without
+the law refusing it before anything is written, and the closed forms on every engine that
+has the law, through the standard trace: one steel 4 mm sphere sliding on the floor of a
+box, read from its kinetic and rotational energies (v = sqrt(2 E_kin / m),
+omega = sqrt(2 E_rot / I)). A sphere sliding without spin decelerates at mu g until it
+rolls, at t = 2 v0 / (7 mu g), with v = omega r = 5/7 v0 (the slip falls at 7/2 mu g)."""
 
 from __future__ import annotations
 
@@ -109,10 +113,18 @@ def test_the_default_law_keeps_the_scene_hash():
     assert scene_from_dict(sphere_scene("coulomb", None, duration=0.01)).digest() != explicit.digest()
 
 
-@pytest.mark.parametrize("engine", ["reference", "liggghts", "yade"])
-def test_an_engine_without_the_law_refuses_it_before_writing(engine, tmp_path):
-    scene = scene_from_dict(sphere_scene("coulomb", None, duration=0.01))
-    with pytest.raises(EngineError, match=r"contact\.tangential 'coulomb'"):
+@pytest.mark.parametrize(
+    "engine, law, gamma_s, why",
+    [
+        ("reference", "coulomb", None, "not built yet"),
+        ("liggghts", "viscous_coulomb", 60.0, "gamma_t"),
+        ("yade", "coulomb", None, "no contact law without a tangential spring"),
+        ("yade", "viscous_coulomb", 60.0, "no contact law without a tangential spring"),
+    ],
+)
+def test_an_engine_without_the_law_refuses_it_before_writing(engine, law, gamma_s, why, tmp_path):
+    scene = scene_from_dict(sphere_scene(law, gamma_s, duration=0.01))
+    with pytest.raises(EngineError, match=f"contact.tangential '{law}'.*{why}"):
         get_engine(engine).run(scene, tmp_path / "run")
     assert not (tmp_path / "run").exists()
 
@@ -130,3 +142,30 @@ def test_softening_keeps_the_viscous_coefficient_of_a_loaded_contact():
     gamma = soft.contact.tangential_damping.particle_wall
     assert gamma * math.sqrt(contact_law.static_overlap(q, weight)) == pytest.approx(c, rel=1e-12)
     assert library()[STEEL].E == scene.container.wall_material.E  # the scene itself is unchanged
+
+
+SLIDING_ENGINES = [pytest.param("liggghts", marks=pytest.mark.requires_engine("liggghts"))]
+
+
+def sliding_scene(law: str, gamma_s: float | None, duration: float) -> dict:
+    data = sphere_scene(law, gamma_s, duration=duration)
+    data["particles"]["velocities"] = [[V0, 0.0, 0.0]]
+    data["numerics"]["output_interval"] = 2e-4
+    return data
+
+
+@pytest.mark.engine
+@pytest.mark.parametrize("engine", SLIDING_ENGINES)
+def test_a_sliding_sphere_decelerates_at_mu_g_until_it_rolls(engine, tmp_path):
+    trace = get_engine(engine).run(scene_from_dict(sliding_scene("coulomb", None, 0.02)), tmp_path / engine)
+    t, v, w = speeds(trace.table)
+    t_roll = 2 * V0 / (7 * MU * 9.81)
+    sliding = (t > 1e-3) & (t < 0.8 * t_roll)  # after the first contact's ring-down (~1e-5 s)
+    slope = np.polyfit(t[sliding], v[sliding], 1)[0]
+    # reference (its own test): 2.4e-6 off; LIGGGHTS' no_history is eq. 2 above its branch
+    # speed (0.3 mm/s here, trace.json mappings), so the slide is eq. 2's
+    assert slope == pytest.approx(-MU * 9.81, rel=3e-5)
+    rolling = t > 1.2 * t_roll
+    assert v[rolling] == pytest.approx(5 / 7 * V0, rel=2e-4)
+    assert w[rolling] * R == pytest.approx(5 / 7 * V0, rel=2e-4)
+    assert "no_history" in trace.meta["mappings"]["tangential"]

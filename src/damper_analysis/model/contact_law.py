@@ -121,6 +121,14 @@ def hertz_contact_time(p: Pair, v: float) -> float:
     return 2.868 * (p.m * p.m / (p.R * p.Y * p.Y * v)) ** 0.2
 
 
+def mindlin_tangential_damping(p: Pair, e: float, delta: float) -> float:
+    """The Hertz model's tangential dashpot gamma_t = 2 sqrt(5/6) |beta(e)| sqrt(S_t m*),
+    S_t = 8 G* sqrt(R* delta), N s/m (LIGGGHTS normal_model_hertz.h; the viscous coefficient
+    of its `tangential no_history`), for the law's coefficient e."""
+    s_t = 8.0 * p.G * math.sqrt(p.R * delta)
+    return 2.0 * math.sqrt(5.0 / 6.0) * abs(law_beta(e)) * math.sqrt(s_t * p.m)
+
+
 def static_overlap(p: Pair, force: float) -> float:
     """The Hertz overlap that carries a steady normal force: (F / (4/3 Y* sqrt(R*)))^(2/3), m."""
     return (force / hertz_constant(p)) ** (2.0 / 3.0)

@@ -498,6 +498,12 @@ class Scene(_Strict):
         }
 
     @property
+    def shear_history(self) -> bool:
+        """Whether the contacts carry a tangential spring (friction on the Hertz-Mindlin law):
+        its history is then part of the contact state and of the stored energy."""
+        return self.law_parts["tangential"] == "mindlin"
+
+    @property
     def mass_ratio(self) -> float | None:
         m = self.container.mass
         return self.particles.total_mass / m if m else None

@@ -123,7 +123,15 @@ class LiggghtsEngine(ProcessEngine):
         label="LIGGGHTS",
         effects=EVERY_EFFECT,
         # model hertz, tangential history | no_history, rolling_friction cdt (effects.py LAW_PARTS)
-        law={**HERTZ_MINDLIN, "tangential": LawPart(("mindlin", "off"), note="it runs the Hertz-Mindlin law only")},
+        law={
+            **HERTZ_MINDLIN,
+            "tangential": LawPart(
+                ("mindlin", "coulomb", "off"),
+                note="its `tangential no_history` takes eq. 2 (coulomb) only: its viscous coefficient is the Hertz "
+                "model's gamma_t (~ delta^1/4, set by the restitution and G*), not the scene's gamma_s sqrt(delta) "
+                "of eq. 4, and LIGGGHTS' 0 <= nu <= 0.5 leaves G* no room to match it",
+            ),
+        },
         tallies_dissipation=False,  # the contact dissipation is closed by the balance (reader.py)
     )
     executable = EXECUTABLE

@@ -131,6 +131,33 @@ def _friction_mapping(plan: RunPlan) -> dict:
     }
 
 
+def _coulomb_mapping(plan: RunPlan) -> dict:
+    """contact.tangential 'coulomb' (the paper's eq. 2) as `tangential no_history`: what
+    LIGGGHTS does below the branch speed, with its size for a sphere resting on the floor."""
+    scene = plan.scene
+    if scene.contact.tangential != "coulomb":
+        return {}
+    from damper_analysis import GRAVITY
+    from damper_analysis.model.contact_law import law_coefficient, mindlin_tangential_damping, pair, static_overlap
+
+    g = scene.particles.groups[0]
+    p = pair("pw", g.material, g.placed_radius, scene.container.wall_material)
+    weight = p.m * GRAVITY
+    delta = static_overlap(p, weight)
+    e = law_coefficient(scene.achieved_restitution.particle_wall)
+    gamma_t = mindlin_tangential_damping(p, e, delta)
+    mu = required(scene.contact.friction, "contact.friction").particle_wall
+    return {
+        "tangential": "contact.tangential 'coulomb' (eq. 2, f_t = -mu |Fn| v_t/|v_t|) as `tangential no_history`, "
+        "f_t = -min(mu |Fn|, gamma_t |v_t|) v_t/|v_t|: eq. 2 above the branch speed mu |Fn| / gamma_t, viscous "
+        "below it, gamma_t = 2 sqrt(5/6) |beta| sqrt(8 G* sqrt(R* delta) m*) (the Hertz model's tangential "
+        f"dashpot, from the restitution). A sphere of the first group resting on the floor: gamma_t = "
+        f"{gamma_t:.4g} N s/m, branch speed {mu * weight / gamma_t:.3g} m/s. contact.tangential "
+        "'viscous_coulomb' is not taken: LIGGGHTS' viscous coefficient is this gamma_t (~ delta^1/4, set by e "
+        "and G*), not the scene's gamma_s sqrt(delta)"
+    }
+
+
 def _free_box_mapping(plan: RunPlan) -> dict:
     damper = " - C V" if plan.scene.effects.damper else ""
     return {
@@ -199,8 +226,9 @@ EFFECTS: tuple[Effect, ...] = (
         on=lambda p: p.scene.effects.friction,
         context=lambda p: {
             "friction": _pair_deck(p, p.scene.contact.friction, "contact.friction"),
-            "law": {"tangential": "history"},
+            "law": {"tangential": "history" if p.scene.shear_history else "no_history"},
         },
+        mapping=_coulomb_mapping,
     ),
     Effect(
         "frictionless",

@@ -109,8 +109,9 @@ def contact_energy(scene: Scene, pk: Packing, pp: np.ndarray, pw: np.ndarray) ->
     """Elastic energy stored in the contacts of one dump (J), and the largest overlap over
     the particle radius. Hertz normal: 8/15 Y* sqrt(R*) delta^(5/2) (the integral of
     4/3 Y* sqrt(R*) delta^(3/2)); tangential spring (friction on): 1/2 k_t |s|^2 with
-    k_t = 8 G* sqrt(R* delta) (LIGGGHTS normal_model_hertz.h, tangential_model_history.h)."""
-    friction = scene.effects.friction
+    k_t = 8 G* sqrt(R* delta) (LIGGGHTS normal_model_hertz.h, tangential_model_history.h);
+    a law without a spring (`tangential no_history`) stores nothing tangential."""
+    friction = scene.shear_history
     groups = scene.particles.groups
     wall = scene.container.wall_material
     energy, ratio = 0.0, 0.0
