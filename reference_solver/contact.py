@@ -12,7 +12,10 @@ Sources (LIGGGHTS-PUBLIC 3.8):
   ``fix_wall_gran.cpp`` / ``granular_wall.h`` (wall: reff = r_i, meff = m_i).
 - geometry and relative velocity at the contact: ``surface_model_default.h``.
 - normal force: ``normal_model_hertz.h`` (limitForce off, tangential_damping on).
-- tangential force: ``tangential_model_history.h``.
+- tangential force: ``tangential_model_history.h``; without a spring, the paper's eq. 4
+  (viscous capped by Coulomb: the form of ``tangential_model_no_history.h`` with the
+  paper's coefficient gamma_s sqrt(delta)) and eq. 2 (Coulomb sliding) (YANG, ZHAO, HE
+  2017; docs/paper.md).
 - rolling torque: ``rolling_model_cdt.h``.
 
 Conventions (as LIGGGHTS): ``en`` is the unit normal pointing from j (or the wall) to i;
@@ -123,6 +126,36 @@ def tangential_history(s1, s2, s3, vt1, vt2, vt3, en1, en2, en3, kt, gammat, mu,
 
 
 @njit(cache=True, error_model="numpy")
+def viscous_coulomb(vt1, vt2, vt3, gamma_s, mu, fn, delta):
+    """The paper's eq. 4 (the Haff-Werner form with a sqrt(delta) coefficient):
+    f_t = -min(mu |Fn|, gamma_s sqrt(delta) |v_t|) v_t / |v_t|, no spring and no history,
+    v_t the slip velocity of the contact points. LIGGGHTS' ``tangential_model_no_history``
+    has the same form with its normal model's gammat instead of gamma_s sqrt(delta).
+
+    Returns (fv1, fv2, fv3, fc1, fc2, fc3): the force on i in the viscous branch (fv) or
+    in the Coulomb branch (fc); the other is zero, so the tallies book the two apart."""
+    gamma = gamma_s * math.sqrt(delta)
+    ft_friction = mu * abs(fn)
+    vmag2 = vt1 * vt1 + vt2 * vt2 + vt3 * vt3
+    if gamma * gamma * vmag2 <= ft_friction * ft_friction:
+        return -gamma * vt1, -gamma * vt2, -gamma * vt3, 0.0, 0.0, 0.0
+    c = ft_friction / math.sqrt(vmag2)  # vmag2 > 0 here
+    return 0.0, 0.0, 0.0, -c * vt1, -c * vt2, -c * vt3
+
+
+@njit(cache=True, error_model="numpy")
+def coulomb(vt1, vt2, vt3, mu, fn):
+    """The paper's eq. 2: f_t = -mu |Fn| v_t / |v_t| (zero while v_t = 0): Coulomb sliding,
+    no spring, so no static stick (in explicit steps a contact at rest chatters about
+    v_t = 0 by about mu |Fn| dt (1/m* + r^2/I*) a step). Returns the force on i."""
+    vmag2 = vt1 * vt1 + vt2 * vt2 + vt3 * vt3
+    if vmag2 > 0.0:
+        c = mu * abs(fn) / math.sqrt(vmag2)
+        return -c * vt1, -c * vt2, -c * vt3
+    return 0.0, 0.0, 0.0
+
+
+@njit(cache=True, error_model="numpy")
 def rolling_cdt(w1, w2, w3, en1, en2, en3, mur, fn_elastic, arm):
     """LIGGGHTS ``rolling_model_cdt``: constant directional torque against relative rolling.
 
@@ -156,7 +189,7 @@ def cross(a1, a2, a3, b1, b2, b3):
 # Each kind of part has one signature, so that the composer calls any part of the kind the
 # same way; the 3-vectors are tuples.
 #   normal:     (yeff, reff, meff, beta, delta, vn) -> (fn_elastic, fn_damping, elastic_energy)
-#   tangential: (history, vt, en, delta, geff, reff, meff, beta, mu, fn, dt_history)
+#   tangential: (history, vt, en, delta, geff, reff, meff, beta, mu, gamma_s, fn, dt_history)
 #               -> (history, f_spring, f_dashpot, slip_work, stored_energy)
 #   rolling:    (w_rel, en, mur, fn_elastic, arm) -> torque on i
 # vn = (v_i - v_j) . en, vt the tangential velocity of the contact points, fn = fn_elastic +
@@ -171,14 +204,14 @@ def normal_hertz(yeff, reff, meff, beta, delta, vn):
 
 
 @njit(cache=True, error_model="numpy")
-def tangential_off(history, vt, en, delta, geff, reff, meff, beta, mu, fn, dt_history):
+def tangential_off(history, vt, en, delta, geff, reff, meff, beta, mu, gamma_s, fn, dt_history):
     """No tangential force (frictionless); never called: the composer's branch is folded away."""
     z = (0.0, 0.0, 0.0)
     return history, z, z, 0.0, 0.0
 
 
 @njit(cache=True, error_model="numpy")
-def tangential_mindlin_history(history, vt, en, delta, geff, reff, meff, beta, mu, fn, dt_history):
+def tangential_mindlin_history(history, vt, en, delta, geff, reff, meff, beta, mu, gamma_s, fn, dt_history):
     """Mindlin's stiffness and dashpot (mindlin_tangential_coefficients) on LIGGGHTS' history
     spring with its Coulomb cap (tangential_history)."""
     kt, gammat = mindlin_tangential_coefficients(geff, reff, meff, beta, delta)
@@ -186,6 +219,20 @@ def tangential_mindlin_history(history, vt, en, delta, geff, reff, meff, beta, m
         history[0], history[1], history[2], vt[0], vt[1], vt[2], en[0], en[1], en[2], kt, gammat, mu, fn, dt_history
     )
     return (s1, s2, s3), (fs1, fs2, fs3), (fd1, fd2, fd3), slip, stored
+
+
+@njit(cache=True, error_model="numpy")
+def tangential_viscous_coulomb(history, vt, en, delta, geff, reff, meff, beta, mu, gamma_s, fn, dt_history):
+    """The paper's eq. 4 (viscous_coulomb): the viscous branch as the dashpot part, the
+    Coulomb branch as the other; nothing stored, no history, no slip booked apart."""
+    fv1, fv2, fv3, fc1, fc2, fc3 = viscous_coulomb(vt[0], vt[1], vt[2], gamma_s, mu, fn, delta)
+    return history, (fc1, fc2, fc3), (fv1, fv2, fv3), 0.0, 0.0
+
+
+@njit(cache=True, error_model="numpy")
+def tangential_coulomb(history, vt, en, delta, geff, reff, meff, beta, mu, gamma_s, fn, dt_history):
+    """The paper's eq. 2 (coulomb): all of the force in the Coulomb part."""
+    return history, coulomb(vt[0], vt[1], vt[2], mu, fn), (0.0, 0.0, 0.0), 0.0, 0.0
 
 
 @njit(cache=True, error_model="numpy")
@@ -207,18 +254,24 @@ class LawPart(NamedTuple):
     variant, whose branch in the composer is folded away at compile time (no code, no cost,
     no columns).  ``history``: the part carries a 3-vector per contact from step to step
     (the kernels then keep one per listed pair and per sphere-wall contact, carry it over a
-    list rebuild and clear it when the contact opens)."""
+    list rebuild and clear it when the contact opens).  ``spring``: the tangential part's
+    f_spring is a spring (its work less what it stores and less the slip work is the
+    history residual); False: it is the Coulomb branch of a law without a spring, whose
+    work is the friction dissipation (no history column)."""
 
     name: str
     fn: object
     acts: bool = True
     history: bool = False
+    spring: bool = True
 
 
 NORMAL = {"hertz": LawPart("hertz", normal_hertz)}
 TANGENTIAL = {
     "off": LawPart("off", tangential_off, acts=False),
     "mindlin": LawPart("mindlin", tangential_mindlin_history, history=True),
+    "viscous_coulomb": LawPart("viscous_coulomb", tangential_viscous_coulomb, spring=False),
+    "coulomb": LawPart("coulomb", tangential_coulomb, spring=False),
 }
 ROLLING = {"off": LawPart("off", rolling_off, acts=False), "cdt": LawPart("cdt", rolling_torque_cdt)}
 

@@ -173,6 +173,8 @@ class Params(NamedTuple):
     mu_pw: float
     mur_pp: float
     mur_pw: float
+    gamma_pp: float  # gamma_s of the paper's eq. 4 (tangential part viscous_coulomb), N s m^-3/2
+    gamma_pw: float
     a_wall: float
     b_wall: float
     box_mass: float
@@ -514,7 +516,9 @@ def make_stepper(
 
     # ------------------------------------------------------------- the contact law
     @inlined_kernel
-    def contact(en, delta, vr, w_arm, w_roll, yeff, geff, reff, meff, beta, mu, mur, roll_arm, history, dt_history):
+    def contact(
+        en, delta, vr, w_arm, w_roll, yeff, geff, reff, meff, beta, mu, mur, roll_arm, gamma_s, history, dt_history
+    ):
         """One contact, sphere-sphere or sphere-wall (LIGGGHTS: one model for both): the
         normal, tangential and rolling parts (contact.py), each as built.
 
@@ -536,7 +540,7 @@ def make_stepper(
         if TANGENTIAL:
             vt = sub(axpy(-vn, en, vr), cross(w_arm, en))
             history, fs, fd, slip, stored = tangential_force(
-                history, vt, en, delta, geff, reff, meff, beta, mu, fn_el + fn_damp, dt_history
+                history, vt, en, delta, geff, reff, meff, beta, mu, gamma_s, fn_el + fn_damp, dt_history
             )
         if ROLLING:
             rt = rolling_torque(w_roll, en, mur, fn_el, roll_arm)
@@ -588,7 +592,7 @@ def make_stepper(
         if ROLLING:
             w_roll = sub(wi, wj)
         fn_el, fn_damp, e_el, history, fs, fd, slip, stored, rt = contact(
-            en, delta, vr, w_arm, w_roll, yeff, geff, reff, meff, prm.beta_pp, prm.mu_pp, prm.mur_pp, reff,
+            en, delta, vr, w_arm, w_roll, yeff, geff, reff, meff, prm.beta_pp, prm.mu_pp, prm.mur_pp, reff, prm.gamma_pp,
             history, dt_history,
         )  # fmt: skip
         fn = fn_el + fn_damp
@@ -612,7 +616,7 @@ def make_stepper(
             w_roll = wi
         # rolling arm r_i: what LIGGGHTS 3.8.0 does for walls (measured, see rolling_cdt)
         fn_el, fn_damp, e_el, history, fs, fd, slip, stored, rt = contact(
-            en, delta, vr, w_arm, w_roll, yeff, geff, ri, mi, prm.beta_pw, prm.mu_pw, prm.mur_pw, ri,
+            en, delta, vr, w_arm, w_roll, yeff, geff, ri, mi, prm.beta_pw, prm.mu_pw, prm.mur_pw, ri, prm.gamma_pw,
             history, dt_history,
         )  # fmt: skip
         fn = fn_el + fn_damp

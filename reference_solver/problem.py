@@ -69,6 +69,12 @@ class Problem:
     friction_pw: float | None = None
     rolling_pp: float | None = None
     rolling_pw: float | None = None
+    # the tangential law with friction on: "mindlin" (the Hertz-Mindlin history spring),
+    # "viscous_coulomb" (the paper's eq. 4, gamma_s in N s m^-3/2 per contact type) or
+    # "coulomb" (eq. 2); see contact.py
+    tangential: str = "mindlin"
+    tangential_damping_pp: float | None = None
+    tangential_damping_pw: float | None = None
     gravity: float | None = None
     box_motion: str = "fixed"
     box_mass: float | None = None
@@ -162,6 +168,18 @@ class Problem:
             if va is not None:
                 setattr(self, a, _finite_positive(a, va, allow_zero=True))
                 setattr(self, b, _finite_positive(b, vb, allow_zero=True))
+        laws = ("mindlin", "viscous_coulomb", "coulomb")
+        if self.tangential not in laws:
+            raise ValueError(f"tangential={self.tangential!r}: must be one of {laws}")
+        if self.tangential != "mindlin" and self.friction_pp is None:
+            raise ValueError(f"tangential={self.tangential!r}: a friction law needs friction_pp and friction_pw")
+        for name in ("tangential_damping_pp", "tangential_damping_pw"):
+            if self.tangential == "viscous_coulomb":
+                setattr(self, name, _finite_positive(name, getattr(self, name)))
+            else:
+                _must_be_none(
+                    name, getattr(self, name), f"with tangential={self.tangential!r} (only 'viscous_coulomb')"
+                )
         if self.gravity is not None:
             self.gravity = _finite_positive("gravity", self.gravity)
 

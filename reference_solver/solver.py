@@ -103,6 +103,8 @@ def simulate(p: Problem, progress=None) -> Result:
         mu_pw=p.friction_pw or 0.0,
         mur_pp=p.rolling_pp or 0.0,
         mur_pw=p.rolling_pw or 0.0,
+        gamma_pp=p.tangential_damping_pp or 0.0,
+        gamma_pw=p.tangential_damping_pw or 0.0,
         a_wall=(1.0 - p.wall_poisson**2) / p.wall_youngs,
         b_wall=2.0 * (2.0 - p.wall_poisson) * (1.0 + p.wall_poisson) / p.wall_youngs,
         box_mass=p.box_mass or 0.0,
@@ -122,7 +124,7 @@ def simulate(p: Problem, progress=None) -> Result:
     friction = flags["friction"]
     # the law's parts (contact.NORMAL, TANGENTIAL, ROLLING): what the scene's effects select
     law = dict(
-        normal="hertz", tangential="mindlin" if friction else "off", rolling="cdt" if flags["rolling"] else "off"
+        normal="hertz", tangential=p.tangential if friction else "off", rolling="cdt" if flags["rolling"] else "off"
     )
     history = TANGENTIAL[law["tangential"]].history
     tangential = TANGENTIAL[law["tangential"]].acts
@@ -345,7 +347,15 @@ def simulate(p: Problem, progress=None) -> Result:
         col["e_diss_normal"] = acc[K.C_NDAMP_PP] + acc[K.C_NDAMP_PW]
         pp = acc[K.C_NDAMP_PP]
         pw = acc[K.C_NDAMP_PW]
-        if friction:
+        if friction and not TANGENTIAL[law["tangential"]].spring:
+            # no spring: the Coulomb branch's work is the friction; a viscous branch (eq. 4)
+            # is the dashpot's; nothing is stored, nothing is history
+            if law["tangential"] == "viscous_coulomb":
+                col["e_diss_tangential"] = acc[K.C_TDAMP_PP] + acc[K.C_TDAMP_PW]
+            col["e_diss_friction"] = acc[K.C_TSPR_PP] + acc[K.C_TSPR_PW]
+            pp += acc[K.C_TDAMP_PP] + acc[K.C_TSPR_PP]
+            pw += acc[K.C_TDAMP_PW] + acc[K.C_TSPR_PW]
+        elif friction:
             col["e_diss_tangential"] = acc[K.C_TDAMP_PP] + acc[K.C_TDAMP_PW]
             col["e_diss_friction"] = acc[K.A_SLIP_PP] + acc[K.A_SLIP_PW]
             # work the tangential springs took from the bodies, less what they store now and

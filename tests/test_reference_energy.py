@@ -325,7 +325,7 @@ def test_absent_effects_have_no_columns_and_no_compiled_code():
     for fr in (False, True):
         kern = K.make_stepper(False, "mindlin" if fr else "off", "cdt" if fr else "off", False, "fixed", cache=False)
         en, z = (1.0, 0.0, 0.0), (0.0, 0.0, 0.0)
-        kern.contact(en, 1e-6, z, z, z, 1e11, 4e10, 1e-3, 1e-4, -0.2, 0.3, 0.0, 1e-3, z, 1e-7)
+        kern.contact(en, 1e-6, z, z, z, 1e11, 4e10, 1e-3, 1e-4, -0.2, 0.3, 0.0, 1e-3, 0.0, z, 1e-7)
         ir[fr] = "".join(kern.contact.inspect_llvm().values())
     for name in ("tangential_history", "mindlin_tangential_coefficients", "rolling_cdt"):
         assert name in ir[True]
