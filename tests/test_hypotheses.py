@@ -134,6 +134,11 @@ def test_scores_of_runs_whose_order_is_known(hs):
     # a 2 % gap in 10 % seed noise over 6 seeds: the resamples split
     noisy = H.score(synthetic_runs({"d4": 1.3, "d5": 1.5, "d8": 1.53}, 0.10), study, "fit", 2000)
     assert 0.1 < noisy["p_order"] < 0.9
+    # a case with a seed that did not decay gives no order (sorted last it gave tau +1 here)
+    runs = synthetic_runs({"d4": 1.3, "d5": 1.5, "d8": 1.2}, 1e-3)
+    runs.loc[(runs["case"] == "d8") & (runs["seed"] == 2), "fit_decay_time"] = math.nan
+    censored = H.score(runs, study, "fit", 200)
+    assert censored["order"] is None and math.isnan(censored["kendall_tau"]) and censored["not_decayed"] == "d8"
 
 
 def verdict_of(s, runs, i, calibration=None, measure="fit"):

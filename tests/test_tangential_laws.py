@@ -116,7 +116,6 @@ def test_the_default_law_keeps_the_scene_hash():
 @pytest.mark.parametrize(
     "engine, law, gamma_s, why",
     [
-        ("reference", "coulomb", None, "not built yet"),
         ("liggghts", "viscous_coulomb", 60.0, "gamma_t"),
         ("yade", "coulomb", None, "no contact law without a tangential spring"),
         ("yade", "viscous_coulomb", 60.0, "no contact law without a tangential spring"),
@@ -144,7 +143,10 @@ def test_softening_keeps_the_viscous_coefficient_of_a_loaded_contact():
     assert library()[STEEL].E == scene.container.wall_material.E  # the scene itself is unchanged
 
 
-SLIDING_ENGINES = [pytest.param("liggghts", marks=pytest.mark.requires_engine("liggghts"))]
+SLIDING_ENGINES = [
+    "reference",
+    pytest.param("liggghts", marks=[pytest.mark.requires_engine("liggghts"), pytest.mark.engine]),
+]
 
 
 def sliding_scene(law: str, gamma_s: float | None, duration: float) -> dict:
@@ -154,7 +156,6 @@ def sliding_scene(law: str, gamma_s: float | None, duration: float) -> dict:
     return data
 
 
-@pytest.mark.engine
 @pytest.mark.parametrize("engine", SLIDING_ENGINES)
 def test_a_sliding_sphere_decelerates_at_mu_g_until_it_rolls(engine, tmp_path):
     trace = get_engine(engine).run(scene_from_dict(sliding_scene("coulomb", None, 0.02)), tmp_path / engine)
@@ -168,4 +169,89 @@ def test_a_sliding_sphere_decelerates_at_mu_g_until_it_rolls(engine, tmp_path):
     rolling = t > 1.2 * t_roll
     assert v[rolling] == pytest.approx(5 / 7 * V0, rel=2e-4)
     assert w[rolling] * R == pytest.approx(5 / 7 * V0, rel=2e-4)
-    assert "no_history" in trace.meta["mappings"]["tangential"]
+    if engine == "liggghts":
+        assert "no_history" in trace.meta["mappings"]["tangential"]
+
+
+def test_eq_4_with_a_large_gamma_s_slides_as_eq_2(tmp_path):
+    """gamma_s 1e4 N s m^-3/2: the branch speed is ~1 mm/s, so the slide is Coulomb."""
+    table = get_engine("reference").run(scene_from_dict(sliding_scene("viscous_coulomb", 1e4, 0.02)), tmp_path).table
+    t, v, _ = speeds(table)
+    t_roll = 2 * V0 / (7 * MU * 9.81)
+    sliding = (t > 1e-3) & (t < 0.8 * t_roll)
+    assert np.polyfit(t[sliding], v[sliding], 1)[0] == pytest.approx(-MU * 9.81, rel=3e-5)  # measured 2.4e-6
+    assert v[t > 1.2 * t_roll] == pytest.approx(5 / 7 * V0, rel=2e-4)  # measured 8e-7
+
+
+def test_a_slow_slide_decays_at_the_rate_of_eq_4(tmp_path):
+    """Below the branch speed mu m g / (gamma_s sqrt(delta)) the slip decays as
+    exp(-lambda t), lambda = 7/2 gamma_s sqrt(delta) / m (contact_law.slip_rate), and the
+    sphere ends rolling at 5/7 v0: v(t) = v0 (1 - (1 - exp(-lambda t)) / 3.5)."""
+    gamma_s = 20.0
+    p = floor_pair()
+    delta = contact_law.static_overlap(p, p.m * 9.81)
+    assert contact_law.branch_speed(MU, p.m * 9.81, gamma_s, delta) > 3 * V0  # viscous throughout
+    lam = contact_law.slip_rate(p, gamma_s, delta)
+    table = (
+        get_engine("reference").run(scene_from_dict(sliding_scene("viscous_coulomb", gamma_s, 0.08)), tmp_path).table
+    )
+    t, v, w = speeds(table)
+    slip = v - w * R
+    keep = (t > 2e-3) & (t < 0.07)
+    rate = -np.polyfit(t[keep], np.log(slip[keep]), 1)[0]
+    # measured 4e-6 and 2.4e-5 off (the overlap rings down to the static one in ~1e-4 s)
+    assert rate == pytest.approx(lam, rel=5e-5)
+    assert v[-1] == pytest.approx(V0 * (1 - (1 - math.exp(-lam * t[-1])) / 3.5), rel=3e-4)
+    # nothing of this slide is Coulomb: it is booked in the viscous branch (measured 2e-5)
+    assert table["e_diss_friction"].iloc[-1] < 1e-3 * table["e_diss_tangential"].iloc[-1]
+
+
+@pytest.mark.slow
+def test_a_loaded_contact_creeps_and_never_sticks(tmp_path):
+    """On the floor of a box shaken as A sin(Omega t) the slip obeys ds/dt = -a_box - lambda s:
+    it never stops, and in the steady state it creeps with the amplitude
+    A Omega^2 / sqrt(lambda^2 + Omega^2), the contact dissipating pi gamma_s sqrt(delta) |s|^2 / Omega
+    per cycle (the sustained-load analogue of a resting sphere creeping down a slope at
+    contact_law.creep_speed). Under Hertz-Mindlin the sphere sticks and rolls with the box."""
+    gamma_s, amplitude, freq = 20.0, 1e-3, 5.0
+    omega = 2 * math.pi * freq
+    p = floor_pair()
+    delta = contact_law.static_overlap(p, p.m * 9.81)
+    lam = contact_law.slip_rate(p, gamma_s, delta)
+    s_amp = amplitude * omega**2 / math.hypot(lam, omega)
+    c = gamma_s * math.sqrt(delta)
+    assert c * s_amp < 0.5 * MU * p.m * 9.81  # the creep stays in the viscous branch
+    per_cycle = math.pi * c * s_amp**2 / omega
+    shake = {"kind": "harmonic", "amplitude": amplitude, "frequency": freq}
+    cycles = {}
+    for law, g in (("viscous_coulomb", gamma_s), ("mindlin", None)):
+        data = sphere_scene(law, g, duration=0.6, excitation=shake)
+        table = get_engine("reference").run(scene_from_dict(data), tmp_path / law).table
+        t, e = table["t"].to_numpy(), table["e_diss_total"].to_numpy()
+        start = int(np.argmin(np.abs(t - 0.2)))  # 0.2 s = 4 slip decay times: the transient is gone
+        cycles[law] = (e[-1] - e[start]) / 2  # the last 2 whole cycles, J per cycle
+    assert cycles["viscous_coulomb"] == pytest.approx(per_cycle, rel=1e-3)  # measured 6.5e-5 off
+    assert abs(cycles["mindlin"]) < 1e-4 * per_cycle  # measured 3.5e-11
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("law, gamma_s", [("coulomb", None), ("viscous_coulomb", 5.0), ("viscous_coulomb", 1e3)])
+def test_damper_energy_tallies_close_under_each_law(law, gamma_s):
+    from dataclasses import replace
+
+    from damper_analysis.results.trace import STORED
+    from reference_solver import simulate
+    from reference_solver.scenes import baseline_free_decay
+
+    p = replace(
+        baseline_free_decay(30), duration=0.03, tangential=law, tangential_damping_pp=gamma_s,
+        tangential_damping_pw=gamma_s,
+    )  # fmt: skip
+    c = {k: np.asarray(v) for k, v in simulate(p, progress=None).columns.items()}
+    e_mech = sum(c[k] for k in STORED if k in c)
+    residual = e_mech + c["e_diss_total"] - e_mech[0]
+    # the Hertz-Mindlin baseline closes to ~1e-5 of E(0) at this step (reference_solver/README.md)
+    assert np.max(np.abs(residual)) < 1e-4 * e_mech[0]
+    assert c["e_diss_friction"][-1] > 0
+    assert "e_diss_history" not in c  # no spring, no history
+    assert ("e_diss_tangential" in c) == (law == "viscous_coulomb")

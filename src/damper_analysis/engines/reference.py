@@ -74,6 +74,9 @@ def problem(plan: RunPlan) -> tuple[reference_solver.Problem, dict]:
         rolling_pw=required(ct.rolling_friction, "contact.rolling_friction").particle_wall
         if fx.rolling_resistance
         else None,
+        tangential=ct.tangential,
+        tangential_damping_pp=ct.tangential_damping.particle_particle if ct.tangential_damping else None,
+        tangential_damping_pw=ct.tangential_damping.particle_wall if ct.tangential_damping else None,
         gravity=GRAVITY if fx.gravity else None,
         box_size=tuple(c.inner_size),
         box_motion=scene.box_motion,
@@ -104,10 +107,8 @@ class ReferenceEngine(Engine):
         effects=EVERY_EFFECT,
         law={
             **HERTZ_MINDLIN,
-            "tangential": LawPart(
-                ("mindlin", "off"),
-                note="its kernel for another law is not built yet (a part of the step's contact law)",
-            ),
+            # the Hertz-Mindlin spring and the paper's eqs. 4 and 2 (reference_solver/contact.py TANGENTIAL)
+            "tangential": LawPart(("mindlin", "viscous_coulomb", "coulomb", "off")),
         },
         tallies_dissipation=True,  # every mechanism's power integrated every step
         native_overlap=True,  # max_overlap_ratio in every trace

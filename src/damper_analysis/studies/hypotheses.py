@@ -18,7 +18,8 @@ case's, the set's (all studies), the set's per study, the set's per case, the pa
 the calibrated C. A case the scene model refuses under a set (e.g. a damping constant
 beyond the no-rebound limit) is left out of that set, with the message kept (`refused`).
 
-Scores per set x study x measure (decay_time measures: crossing, fit, knee):
+Scores per set x study x measure (decay_time measures: crossing, fit, knee); no order,
+tau or p_order where a case has a seed without a value (it did not decay: `not_decayed`):
 - kendall_tau of the order of the seed means against the paper's simulated order;
 - p_order: the fraction of bootstrap resamples of the packing seeds (drawn jointly for all
   cases of a study: the seeds are shared) whose order of means is the paper's full order;
@@ -393,13 +394,17 @@ def score(runs: pd.DataFrame, study: Study, measure: str, resamples: int = 2000,
         ]
         rms = math.sqrt(sum(x * x for x in d) / len(d)) if d else math.nan
     spread = (table.std(axis=1, ddof=1) / table.mean(axis=1)).to_numpy(dtype=float)
+    # censoring: a case with a seed that did not decay has no mean, so no order is read
+    # (sorting it last would put a slow case where the listing or the others leave it)
+    missing = [c for c in cases if not math.isfinite(means[c])]
     return {
         "measure": measure,
-        "order": " < ".join(order),
+        "order": None if missing else " < ".join(order),
         "paper_order": " < ".join(paper_order),
-        "kendall_tau": kendall_tau(order, paper_order),
-        "tau_bootstrap_mean": float(np.mean(taus)) if taus else math.nan,
-        "p_order": hits / resamples if resamples else math.nan,
+        "kendall_tau": math.nan if missing else kendall_tau(order, paper_order),
+        "tau_bootstrap_mean": math.nan if missing else (float(np.mean(taus)) if taus else math.nan),
+        "p_order": math.nan if missing else (hits / resamples if resamples else math.nan),
+        "not_decayed": " ".join(missing) or None,
         "rms_log": rms,
         "n_cases": len(cases),
         "n_seeds": n,
