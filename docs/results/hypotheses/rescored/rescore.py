@@ -1,6 +1,6 @@
 """Rescore the 2026-12-24 runs (docs/results/hypotheses/runs.csv) with the 2026-12-25 rules:
 paired t-tests Holm-corrected per set, verdicts on the set's measure and on the crossing,
-studies whose calibration did not converge not scored, thresholds censored. Run from the
+studies whose calibration did not converge not scored, thresholds and scores censored. Run from the
 repository root: python docs/results/hypotheses/rescored/rescore.py docs/results/hypotheses/rescored"""
 
 import dataclasses
@@ -27,6 +27,7 @@ shared = {(st, c): "today" for st, s in knee.studies.items() for c in s.cases}
 hs = dataclasses.replace(hs, sets={**hs.sets, "knee": dataclasses.replace(knee, shared=shared)})
 v = H.verdicts(hs, runs, cals)
 v.to_csv(out / "verdicts.csv", index=False)
+H.scores_table(hs, runs).to_csv(out / "scores.csv", index=False)
 th = []
 for name, g in runs.groupby("set", sort=False):
     t = threshold_orders(g, H.study_info(hs.set(name)), [0.2, 0.1, 0.05, 0.02, 0.01])
