@@ -58,32 +58,38 @@ calibration:
   max_evaluations: 8
   duration_factor: 1.6             # a trial runs at most 1.6 x the target (slower = not decayed)
 
-# Engine agreement with the reference, judged against the seed spread: an engine agrees
-# on a case when |mean - reference mean| <= z * standard error of that difference
-# (from the seeds' standard deviations), or <= floor x the reference mean if that is larger.
+# Engine agreement with the reference as equivalence (studies/crosscheck.py, the two
+# one-sided tests of results/statistics.py): per case and measure, an engine *agrees* when
+# the 90 % t-CI of its difference from the reference (paired by seed: seed k is one packing
+# on every engine) lies inside +-margin x the reference's mean; it *differs* when the 95 %
+# t-CI excludes 0 and lies wholly beyond the margin; otherwise it is *inconclusive*, and the
+# table says how many seeds the measured spread would need to settle it. More seeds make a
+# true agreement easier to show. The margins are stated here before the runs, each with why.
 crosscheck:
   reference: reference
-  z: 2.0
-  floor: 0.02
-  # The energy dissipated in the first 3 periods is judged too (an engine agrees when both
-  # agree). Assumption: floor 1 % of it, the sum of two engines' discretisation errors at
-  # the default setting (the accuracy study: |error| + 2 SE is 0.5-1.0 % per engine).
-  energy_floor: 0.01
+  margins:
+    e_diss_3periods:
+      relative: 0.015
+      why: >-
+        about the sum of two engines' discretisation errors at the default setting: the
+        accuracy study chose it where each engine's energy in 3 periods lies within ~1 % of its
+        finest setting's (LIGGGHTS -0.40 %, the reference +0.39 %, n = 3 each); a difference
+        inside the margin is the setting's own, beyond it the model's
+    decay_time:
+      relative: 0.05
+      why: >-
+        half the smallest gap between neighbouring cases of the paper's Table 2 (ceramic
+        1.0 s against steel 1.1 s: 9.5 % of their mean), so engines that agree within it
+        cannot by themselves swap two neighbouring cases of the paper's studies
   # Differences measured and explained (docs/results/agreement/README.md): the report shows
   # the cause beside a case that disagrees, instead of leaving it unexplained.
   known_differences:
     liggghts:
       material/resin: >-
         a step effect of LIGGGHTS' settled resin bed at resin's default step (3.75e-6 s):
-        4.0 +/- 0.6 % less particle dissipation in 2 periods than the reference, +0.6 +/- 0.9 %
-        at half the step, 3 seeds; single resin impacts agree to 1e-15 (bench/case_ladder.py)
-    yade:
-      material/resin: >-
-        decay time +2.7 % against a tolerance of 2.6 % (2.07 standard errors, 3 seeds), energy
-        in 3 periods -0.33 % (agrees): seed noise as far as measured; LIGGGHTS gives the same
-        time (+2.9 %), and halving only the reference's step moves its resin times by
-        +0.04, +0.14, -0.12 s per seed; at 2 SE, about 1 of the 20 engine-case comparisons
-        is expected to fail by chance
+        particle dissipation in 2 periods -4.0 % of the reference's (95 % paired t-CI [-6.6,
+        -1.3], n = 3), +0.6 % at half the step (95 % paired t-CI [-3.3, +4.5], n = 3); single
+        resin impacts agree to 1e-15 (bench/case_ladder.py)
 
 # Single-contact verification: one sphere dropped on the floor; the achieved restitution
 # (from the energy lost in the bounce) must equal the scene's, on every engine.

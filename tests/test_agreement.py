@@ -8,10 +8,12 @@ critical step, README "What accuracy costs"); 20 ms of settling (the lattice sta
 floor) and 0.25 s of free decay, 2.5 box periods. Seeds 1-4 on every engine: ~30 s of CPU.
 
 Two yardsticks, each where it is sharp:
-- Over the seeds, by the pipeline's own rule (damper_analysis.studies.crosscheck.agreement:
-  |mean_E - mean_R| <= max(2 SE, 2 % of mean_R)): the decay time to 80 % of the release
-  amplitude, the energy dissipated, and for YADE each mechanism's share. The tolerance is
-  the seed spread itself: nothing is tuned.
+- Over the seeds, by the pipeline's own rule (damper_analysis.studies.crosscheck, paired by
+  seed): no engine *differs* from the reference (a 95 % paired t-CI wholly beyond the margin)
+  on the decay time to 80 % of the release amplitude, the energy dissipated, and for YADE
+  each mechanism's share, and the interval is narrow enough for that to mean something. On 4
+  seeds equivalence itself is shown only where the spread is small (YADE's decay time: 90 %
+  paired t-CI [-3.6, +3.9] %, measured); elsewhere the runs are inconclusive, not different.
 - Seed by seed, while the runs are not yet chaotic: the same packing under the same law
   gives the same trajectory on every engine until collisions amplify round-off (here after
   ~0.1 s). Over the first half period (the fill's first throw against a wall) the
@@ -31,8 +33,8 @@ from conftest import SCENES
 
 from damper_analysis.results.trace import STORED
 from damper_analysis.runner import case_metrics, run_scene
-from damper_analysis.studies.aggregate import run_row, seed_stats
-from damper_analysis.studies.crosscheck import agreement
+from damper_analysis.studies.aggregate import run_row
+from damper_analysis.studies.crosscheck import engine_agreement
 from damper_analysis.studies.stability import escaped
 from damper_analysis.studies.tables import case_scene
 
@@ -49,7 +51,9 @@ OVERRIDES = {
 }
 THRESHOLD = 0.8  # the envelope falls to 80 % at 0.11-0.14 s on every seed and engine
 HALF_PERIOD = 0.05  # s: the window of the seed-by-seed comparison
-Z, FLOOR = 2.0, 0.02  # the pipeline's crosscheck settings (config/config.yaml)
+# The margins: the pipeline's (config/config.yaml crosscheck.margins) for the decay time and
+# the energy; a mechanism's share is held to the decay time's 5 % of itself.
+MARGIN = {"decay_time": 0.05, "e_diss_total": 0.015, "frac_collision": 0.05, "frac_friction": 0.05, "frac_damper": 0.05}
 
 
 @pytest.fixture(scope="module")
@@ -68,46 +72,25 @@ def ensemble(tmp_path_factory):
     return out
 
 
-def _cases(ensemble, value: str) -> pd.DataFrame:
-    """Seed statistics of one per-run value in the form crosscheck.agreement reads."""
+def _judged(ensemble, value: str) -> pd.Series:
+    """The crosscheck rule on one per-run value, per engine (index: engine)."""
     runs = pd.DataFrame([row for _, row in ensemble.values()])
-    if value == "decay_time":
-        return seed_stats(runs)  # the pipeline's own aggregation (censored seeds counted)
-    rows = []
-    for engine, g in runs.groupby("engine", sort=False):
-        v = g[value].to_numpy(dtype=float)
-        ok = v[np.isfinite(v)]
-        if not len(ok):
-            continue  # an engine that does not report the value (LIGGGHTS' mechanisms)
-        rows.append(
-            {
-                "study": "agreement",
-                "case": "baseline40",
-                "engine": engine,
-                f"{value}_mean": ok.mean(),
-                f"{value}_std": ok.std(ddof=1),
-                "n_decayed": len(ok),
-                "n_seeds": len(v),
-            }
-        )
-    return pd.DataFrame(rows)
-
-
-def _judged(ensemble, value: str) -> pd.DataFrame:
-    return agreement(_cases(ensemble, value), "reference", z=Z, floor=FLOOR, value=value).set_index("engine")
+    return engine_agreement(runs, "reference", {value: MARGIN[value]}).set_index("engine")
 
 
 @pytest.mark.parametrize("value", ["decay_time", "e_diss_total"])
-def test_every_engine_agrees_with_the_reference_over_the_seeds(ensemble, value):
+def test_no_engine_differs_from_the_reference_over_the_seeds(ensemble, value):
     a = _judged(ensemble, value)
-    assert set(a.index) == set(ENGINES)
-    # every seed counts: a run that did not reach the threshold would be censored
-    assert (a["complete"]).all(), a.to_string()
+    assert set(a.index) == {"liggghts", "yade"}
     for engine in ("liggghts", "yade"):
         r = a.loc[engine]
-        assert r["agrees_with_reference"], f"{engine} {value}: {r['difference']:+.4g} beyond {r['tolerance']:.4g}"
-        # the rule has teeth here: the tolerance is a few % of the mean, not the mean
-        assert r["tolerance"] < 0.15 * abs(r["reference_mean"]), r.to_string()
+        # every seed counts: a run that did not reach the threshold would be censored
+        assert r["note"] == "" or r["note"].startswith("settled by"), r.to_string()
+        assert r["interval_kind"] == "paired t-CI" and r["n"] == str(len(SEEDS))
+        assert r["verdict"] != "differs", f"{engine} {value}: {r['interval']} beyond +-{100 * r['margin']:g} %"
+        # the rule has teeth here: the 95 % interval spans a fraction of the mean (measured 8-27 %
+        # on 4 seeds), so a wrong law or tally (tens of %) would differ
+        assert r["ci95_high"] - r["ci95_low"] < 0.5, r.to_string()
 
 
 @pytest.mark.parametrize("share", ["frac_collision", "frac_friction", "frac_damper"])
@@ -115,13 +98,11 @@ def test_yade_dissipates_by_each_mechanism_as_the_reference_does(ensemble, share
     """YADE tallies every mechanism itself (Law2's normDampDissip, shearDampDissip +
     frictionDissipation, the script's damper): normal damping, tangential damping plus
     Coulomb slip, and the box damper each take the reference's share of the dissipation,
-    within the pipeline's rule over the seeds."""
-    a = _judged(ensemble, share)
-    r = a.loc["yade"]
+    by the pipeline's rule over the seeds (none differs; LIGGGHTS does not split them)."""
+    r = _judged(ensemble, share).loc["yade"]
     assert r["reference_mean"] > 0.1  # a mechanism that matters in this scene
-    assert r["agrees_with_reference"], (
-        f"yade {share}: {r['engine_mean']:.4f} vs reference {r['reference_mean']:.4f} (tolerance {r['tolerance']:.4f})"
-    )
+    assert r["verdict"] != "differs", f"yade {share}: {r['interval']} beyond +-{100 * r['margin']:g} %"
+    assert r["ci95_high"] - r["ci95_low"] < 0.5, r.to_string()  # measured 10-35 %: a missing tally (-100 %) differs
 
 
 def _paired(ensemble, engine: str, seed: int, columns: list[str]) -> tuple[np.ndarray, np.ndarray, float]:

@@ -127,7 +127,7 @@ def test_table2_sets_each_engine_beside_the_paper():
                 "decay_time_std": 0.05,
                 "n_decayed": 3,
                 "n_seeds": 3,
-                "agrees_with_reference": True,
+                "verdict": "agrees",
                 "trend_matches_paper": True,
             },
             {
@@ -138,7 +138,7 @@ def test_table2_sets_each_engine_beside_the_paper():
                 "decay_time_std": 0.02,
                 "n_decayed": 3,
                 "n_seeds": 3,
-                "agrees_with_reference": True,
+                "verdict": "agrees",
                 "trend_matches_paper": True,
             },
             {
@@ -149,7 +149,7 @@ def test_table2_sets_each_engine_beside_the_paper():
                 "decay_time_std": 0.1,
                 "n_decayed": 2,
                 "n_seeds": 3,
-                "agrees_with_reference": False,
+                "verdict": "inconclusive",
                 "trend_matches_paper": False,
             },
             {
@@ -160,7 +160,7 @@ def test_table2_sets_each_engine_beside_the_paper():
                 "decay_time_std": NAN,
                 "n_decayed": 1,
                 "n_seeds": 3,
-                "agrees_with_reference": True,
+                "verdict": "agrees",
                 "trend_matches_paper": False,
             },
         ]
@@ -170,8 +170,8 @@ def test_table2_sets_each_engine_beside_the_paper():
     assert t2.loc["6", "paper_simulated"] == 0.9 and t2.loc["12", "role"] == "fitted"
     assert t2.loc["6", "reference_mean"] == 0.95 and t2.loc["6", "liggghts_mean"] == 1.3
     assert t2.loc["6", "liggghts_decayed"] == "2/3" and t2.loc["12", "liggghts_decayed"] == "1/3"
-    assert t2.loc["6", "liggghts_agrees"] == False  # noqa: E712 (numpy bool)
-    assert "reference_agrees" not in t2.columns  # the reference is the yardstick
+    assert t2.loc["6", "liggghts_verdict"] == "inconclusive" and t2.loc["12", "liggghts_verdict"] == "agrees"
+    assert "reference_verdict" not in t2.columns  # the reference is the yardstick
     assert t2.loc["6", "reference_trend_matches"] and not t2.loc["6", "liggghts_trend_matches"]
 
 
@@ -204,12 +204,24 @@ def test_trend_matches_when_the_order_is_the_papers():
     assert t["trend_matches_paper"] and t["kendall_tau"] == 1.0 and t["resolved"]
 
 
-def test_an_order_within_two_standard_errors_is_not_resolved():
-    # the same means with s = 0.15: SE = 0.106, the 0.2 difference is 1.9 SE < 2
-    t = trend(_cases({"n6": 0.8, "n12": 0.6}, std=0.15), _info()).iloc[0]
+def test_an_order_within_the_t_tests_reach_is_not_resolved():
+    # the same means with s = 0.13 over 4 seeds: SE = 0.092, t = 2.18 on Welch's 6 degrees of
+    # freedom, p = 0.072 > 0.05 (t_0.975,6 = 2.447): not resolved (the old 2-SE rule said yes)
+    t = trend(_cases({"n6": 0.8, "n12": 0.6}, std=0.13), _info()).iloc[0]
     assert t["trend_matches_paper"] and not t["resolved"]
-    # s = 0.13: SE = 0.092, 2.2 SE: resolved
-    assert trend(_cases({"n6": 0.8, "n12": 0.6}, std=0.13), _info()).iloc[0]["resolved"]
+    # s = 0.10: SE = 0.071, t = 2.83, p = 0.030: resolved
+    assert trend(_cases({"n6": 0.8, "n12": 0.6}, std=0.10), _info()).iloc[0]["resolved"]
+
+
+def test_an_order_of_three_is_resolved_only_when_holm_keeps_both_neighbours():
+    # neighbours at p = 0.030 each (t = 2.83, 6 df): Holm's adjusted p = 2 x 0.030 = 0.060 for
+    # the smaller: the 3-case order is not resolved, though each pair alone would be
+    info = _info()
+    info["number"]["cases"]["n9"] = {**info["number"]["cases"]["n6"], "paper_simulated": 0.8}
+    info["number"]["cases"]["n6"]["paper_simulated"] = 1.0
+    t = trend(_cases({"n6": 1.0, "n9": 0.8, "n12": 0.6}, std=0.10), info).iloc[0]
+    assert t["order"] == "n12 < n9 < n6" and t["trend_matches_paper"] and not t["resolved"]
+    assert trend(_cases({"n6": 1.0, "n9": 0.8, "n12": 0.6}, std=0.06), info).iloc[0]["resolved"]
 
 
 def test_the_reverse_order_does_not_match():

@@ -124,7 +124,7 @@ def test_tiny_pipeline_summary(tiny):
     assert (summary["n_decayed"] == summary["n_seeds"]).all()
     duration = 0.05
     assert ((summary["decay_time_mean"] > 0) & (summary["decay_time_mean"] < duration)).all()
-    for col in ["decay_time_std", "reference_mean", "difference", "tolerance", "frac_damper", "us_per_step"]:
+    for col in ["decay_time_std", "frac_damper", "us_per_step"]:
         assert summary[col].map(math.isfinite).all(), col
     assert set(summary["role"]) == {"fitted", "predicted"}
     runs = pd.read_csv(tiny / "results" / "summary" / "runs.csv")
@@ -138,20 +138,29 @@ def test_tiny_pipeline_summary(tiny):
         mine = means.loc[(study, engine)]
         expected_match = sorted(mine.index, key=mine.get) == sorted(mine.index, key=lambda c: paper[c].paper_simulated)
         assert (rows["trend_matches_paper"] == expected_match).all(), (study, engine, mine.to_dict())
-    # The agreement columns are the crosscheck rule applied to the runs, recomputed here by
-    # hand from runs.csv: |mean_E - mean_R| <= max(z SE, floor mean_R).
-    z, floor = cfg["crosscheck"]["z"], cfg["crosscheck"]["floor"]
-    by_case = runs.groupby(["study", "case", "engine"])["decay_time"]
-    for _, row in summary.iterrows():
-        mine = by_case.get_group((row["study"], row["case"], row["engine"]))
-        ref = by_case.get_group((row["study"], row["case"], "reference"))
-        se = math.sqrt(mine.var(ddof=1) / len(mine) + ref.var(ddof=1) / len(ref))
-        assert row["difference"] == pytest.approx(mine.mean() - ref.mean(), abs=1e-12)
-        assert row["tolerance"] == pytest.approx(max(z * se, floor * ref.mean()), rel=1e-9)
-        # This tiny box is damper-dominated (the fill takes < 1 % of the dissipation), so
-        # every engine must agree: measured |difference| <= 0.2 % against the 2 % floor.
-        # (Agreement where the fill matters: tests/test_agreement.py.)
-        assert row["agrees_with_reference"], row.to_string()
+    # The agreement table is the crosscheck rule applied to the runs, recomputed here by
+    # hand from runs.csv: the 90 % paired t-CI of engine - reference over the seeds, relative
+    # to the reference's mean, inside the configured margin.
+    from scipy import stats
+
+    by_run = runs.set_index(["study", "case", "engine", "seed"]).sort_index()
+    agreement = pd.read_csv(tiny / "results" / "summary" / "agreement.csv")
+    margins = {m: v["relative"] for m, v in cfg["crosscheck"]["margins"].items()}
+    others = engines - {"reference"}
+    assert len(agreement) == len(expected) // len(engines) * len(others) * len(margins)
+    for _, row in agreement.iterrows():
+        e = by_run.loc[(row["study"], row["case"], row["engine"]), row["measure"]]
+        r = by_run.loc[(row["study"], row["case"], "reference"), row["measure"]]
+        d = (e - r).to_numpy() / r.mean()
+        half = stats.t.ppf(0.95, len(d) - 1) * d.std(ddof=1) / math.sqrt(len(d))
+        assert row["interval_kind"] == "paired t-CI" and int(row["n"]) == len(cfg["seeds"])
+        assert (row["ci90_low"], row["ci90_high"]) == pytest.approx((d.mean() - half, d.mean() + half), abs=1e-12)
+        assert row["margin"] == margins[row["measure"]]
+        # This tiny box is damper-dominated (the fill takes < 1 % of the dissipation): the
+        # engines' runs differ by <= 0.2 % (measured), so every engine is shown equivalent
+        # even on 2 seeds. (Agreement where the fill matters: tests/test_agreement.py.)
+        assert row["verdict"] == "agrees", row.to_string()
+    assert (summary.loc[summary["engine"] != "reference", "verdict"] == "agrees").all()
     # The energy balance of every run, per engine, at ~10x its measured residual: the
     # reference's tallies are exact to O(dt^2) (measured <= 3.2e-7); LIGGGHTS' residual is
     # its box balance (<= 9.9e-5); YADE's its second-order tallies (<= 5.1e-4, with the
@@ -346,59 +355,6 @@ def test_override_layers_keep_removals_and_later_layers_win():
     assert scene.numerics.timestep == 1e-7 and scene.numerics.timestep_fraction is None
 
 
-def test_agreement_is_judged_against_the_standard_error_of_the_seed_means():
-    from damper_analysis.studies.crosscheck import agreement
-
-    cases = pd.DataFrame(
-        [
-            # reference: mean 1.0, s 0.1 over 4 seeds; engine A 1.08 (within 2 SE = 0.141), B 1.2 (outside)
-            {
-                "study": "s",
-                "case": "c",
-                "engine": "reference",
-                "decay_time_mean": 1.0,
-                "decay_time_std": 0.1,
-                "n_decayed": 4,
-                "n_seeds": 4,
-            },
-            {
-                "study": "s",
-                "case": "c",
-                "engine": "A",
-                "decay_time_mean": 1.08,
-                "decay_time_std": 0.1,
-                "n_decayed": 4,
-                "n_seeds": 4,
-            },
-            {
-                "study": "s",
-                "case": "c",
-                "engine": "B",
-                "decay_time_mean": 1.2,
-                "decay_time_std": 0.1,
-                "n_decayed": 4,
-                "n_seeds": 4,
-            },
-            # one seed on C: its spread is taken as the reference's, SE = sqrt(0.01/1 + 0.01/4)
-            {
-                "study": "s",
-                "case": "c",
-                "engine": "C",
-                "decay_time_mean": 1.2,
-                "decay_time_std": math.nan,
-                "n_decayed": 1,
-                "n_seeds": 1,
-            },
-        ]
-    )
-    a = agreement(cases, "reference", z=2.0, floor=0.02).set_index("engine")
-    assert a.loc["A", "tolerance"] == pytest.approx(2 * math.sqrt(0.01 / 4 + 0.01 / 4))
-    assert a.loc["A", "agrees_with_reference"] and not a.loc["B", "agrees_with_reference"]
-    assert a.loc["C", "tolerance"] == pytest.approx(2 * math.sqrt(0.01 + 0.01 / 4))
-    assert a.loc["C", "agrees_with_reference"]  # 0.2 < 0.224
-    assert a.loc["reference", "difference"] == 0.0
-
-
 def test_trend_and_kendall_tau():
     from damper_analysis.studies.crosscheck import kendall_tau
 
@@ -424,31 +380,3 @@ def test_bracketing_search_finds_the_damper_of_a_viscous_decay():
     assert res.value == pytest.approx(2 * M * math.log(20) / target, rel=0.01)
     miss = bracketing_search(f, 0.9, 1.0, target, tolerance=0.01, max_evaluations=12)
     assert not miss.bracketed and not miss.converged and miss.value == 0.9
-
-
-def test_agreement_needs_the_energy_in_3_periods_too():
-    """An engine agrees on a case only when its decay time AND its energy dissipated in the
-    first 3 periods agree with the reference's (issue 12); a run too short to have the
-    energy on either engine is judged on the decay time alone."""
-    from damper_analysis.studies.crosscheck import engine_agreement
-
-    def row(engine, t, e):
-        return {
-            "study": "s", "case": "c", "engine": engine, "n_seeds": 3, "n_decayed": 3,
-            "decay_time_mean": t, "decay_time_std": 0.05,
-            "e_diss_3periods_mean": e, "e_diss_3periods_std": 1e-4,
-        }  # fmt: skip
-
-    cases = pd.DataFrame([row("reference", 1.0, 0.100), row("A", 1.0, 0.1005), row("B", 1.0, 0.103)])
-    a = engine_agreement(cases, "reference", z=2.0, floor=0.02, energy_floor=0.01).set_index("engine")
-    # A: 0.5 % off, within the 1 % floor; B: 3 % off (SE 8e-5): same decay time, disagrees
-    assert a.loc["A", "agrees_with_reference"] and a.loc["A", "decay_time_agrees"]
-    assert a.loc["B", "decay_time_agrees"] and not a.loc["B", "agrees_with_reference"]
-    assert a.loc["B", "energy_3periods_relative_difference"] == pytest.approx(0.03)
-    short = cases.assign(e_diss_3periods_mean=math.nan)
-    assert engine_agreement(short, "reference", z=2.0, floor=0.02)["agrees_with_reference"].all()
-    # a measured cause given in config is shown where the case disagrees, and only there
-    known = {"B": {"s/c": "why B differs"}, "A": {"s/c": "never shown: A agrees"}}
-    k = engine_agreement(cases, "reference", z=2.0, floor=0.02, energy_floor=0.01, known=known).set_index("engine")
-    assert k.loc["B", "known_cause"] == "why B differs" and k.loc["A", "known_cause"] == ""
-    assert (a["known_cause"] == "").all()

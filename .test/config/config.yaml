@@ -24,9 +24,9 @@ calibration:
   max_evaluations: 8  # 6 left the material fit 5.6 % off the target (C = 0 never decays: two bisections); it converges in 7
 crosscheck:
   reference: reference
-  z: 2.0
-  floor: 0.02
-  energy_floor: 0.01
+  margins:  # the default config's (config/config.yaml says why)
+    e_diss_3periods: {relative: 0.015, why: the default config's}
+    decay_time: {relative: 0.05, why: the default config's}
 verification:
   enabled: true
   scene: config/scenes/single_drop.yaml

@@ -1,6 +1,6 @@
 # Stages 4-5: aggregate the runs over seeds (mean and spread per case and engine), then
-# cross-check every engine against the reference on every case, judged against the seed
-# spread, and compare each study's trend (rank order) with the paper's. The results land
+# cross-check every engine against the reference on every case and measure (equivalence
+# within the margins of config `crosscheck`, seeds paired), and compare each study's trend (rank order) with the paper's. The results land
 # in results/summary.csv (one row per study x case x engine) and Table 2 side by side.
 
 
@@ -24,6 +24,7 @@ rule aggregate:
 
 rule crosscheck:
     input:
+        runs=rules.aggregate.output.runs,
         cases=rules.aggregate.output.cases,
     output:
         agreement=report(
@@ -40,9 +41,7 @@ rule crosscheck:
     params:
         info=study_info(),
         reference=REFERENCE,
-        z=config["crosscheck"]["z"],
-        floor=config["crosscheck"]["floor"],
-        energy_floor=config["crosscheck"]["energy_floor"],
+        margins={m: v["relative"] for m, v in config["crosscheck"]["margins"].items()},
         known=config["crosscheck"].get("known_differences", {}),
     script:
         "../scripts/crosscheck.py"

@@ -1,6 +1,6 @@
 # Stage 6: the figures of the report (snakemake --report report.html): decay curves per
 # study as the paper's figures 3-5, Table 2 side by side, dissipation by mechanism, engine
-# agreement against the seed spread, and the cost of each engine.
+# agreement as equivalence within a margin, and the cost of each engine.
 
 
 rule plot_decay:
@@ -33,6 +33,7 @@ rule plot_summary:
     input:
         summary=rules.summary.output.summary,
         runs=rules.aggregate.output.runs,
+        agreement=rules.crosscheck.output.agreement,
     output:
         table2=report(
             "results/plots/table2.png",

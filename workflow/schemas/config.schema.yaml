@@ -81,9 +81,20 @@ properties:
     additionalProperties: false
     properties:
       reference: {type: string}
-      z: {type: number, exclusiveMinimum: 0}
-      floor: {type: number, minimum: 0}
-      energy_floor: {type: number, minimum: 0}
+      margins:
+        type: object
+        description: >-
+          per measure of the runs table, the equivalence margin as a fraction of the reference's
+          mean, stated before the runs with why (studies/crosscheck.py)
+        minProperties: 1
+        propertyNames: {enum: [e_diss_3periods, decay_time, crossing_time, fit_decay_time, knee_time, e_diss_total]}
+        additionalProperties:
+          type: object
+          additionalProperties: false
+          properties:
+            relative: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
+            why: {type: string, minLength: 1}
+          required: [relative, why]
       known_differences:
         type: object
         description: per engine, "study/case" -> the measured cause of a difference (shown where the case disagrees)
@@ -91,7 +102,7 @@ properties:
           type: object
           propertyNames: {pattern: "^[A-Za-z0-9_.-]+/[A-Za-z0-9_.-]+$"}
           additionalProperties: {type: string, minLength: 1}
-    required: [reference, z, floor, energy_floor]
+    required: [reference, margins]
   verification:
     type: object
     additionalProperties: false

@@ -1,4 +1,5 @@
-"""Engine agreement with the reference against the seed spread, and each study's trend."""
+"""Engine agreement with the reference as equivalence within the config's margins, and
+each study's trend."""
 
 import pandas as pd
 
@@ -8,8 +9,9 @@ from damper_analysis.studies.job import logged
 sm = snakemake
 p = sm.params
 with logged(sm):
+    runs = pd.read_csv(sm.input.runs)
     cases = pd.read_csv(sm.input.cases)
-    agree = engine_agreement(cases, p.reference, z=p.z, floor=p.floor, energy_floor=p.energy_floor, known=p.known)
+    agree = engine_agreement(runs, p.reference, p.margins, known=p.known)
     agree.to_csv(sm.output.agreement, index=False)
     tr = trend(cases, p.info)
     tr.to_csv(sm.output.trend, index=False)

@@ -37,7 +37,7 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
-from scipy import integrate, stats
+from scipy import stats
 
 # What every printed interval carries (a results table or README without it is an error;
 # tests/test_intervals_labelled.py): "<level> % <kind>", kind one of KINDS, then "n = ...".
@@ -199,6 +199,19 @@ def welch_interval(a: Sequence[float] | np.ndarray, b: Sequence[float] | np.ndar
     se = math.sqrt(sa**2 / x.size + sb**2 / y.size)
     df = welch_df(sa, x.size, sb, y.size)
     return _t_based(float(x.mean() - y.mean()), se, df, level, "Welch t-CI", (int(x.size), int(y.size)))
+
+
+def welch_from_summary(
+    mean_a: float, sd_a: float, n_a: int, mean_b: float, sd_b: float, n_b: int, level: float = 0.95
+) -> Interval:
+    """`welch_interval` from each sample's mean, standard deviation and size (a table of
+    seed statistics, when the runs themselves are not at hand)."""
+    if n_a < 2 or n_b < 2:
+        raise ValueError(f"welch_from_summary: {n_a} and {n_b} seeds, an interval needs at least 2 on each side")
+    if not all(math.isfinite(v) for v in (mean_a, sd_a, mean_b, sd_b)):
+        raise ValueError("welch_from_summary: a mean or standard deviation is not finite")
+    se = math.sqrt(sd_a**2 / n_a + sd_b**2 / n_b)
+    return _t_based(mean_a - mean_b, se, welch_df(sd_a, n_a, sd_b, n_b), level, "Welch t-CI", (int(n_a), int(n_b)))
 
 
 def p_value(iv: Interval, value: float = 0.0) -> float:
@@ -392,18 +405,21 @@ def tost_power(n: int, sd: float, margin: float, true_difference: float = 0.0, a
     nu = n - 1
     t = float(stats.t.ppf(1 - alpha, nu))
     se = sd / math.sqrt(n)
-    # Integrated over u = the chi-square CDF of nu s^2 / sd^2 (a bounded, smooth integrand);
-    # equivalence needs t s / sqrt(n) < margin, i.e. u below u_max.
+    # Integrated over u = the chi-square CDF of nu s^2 / sd^2 (a bounded, smooth integrand),
+    # by Gauss-Legendre on [0, u_max]: equivalence needs t s / sqrt(n) < margin, i.e. u < u_max.
     u_max = float(stats.chi2.cdf(nu * (margin * math.sqrt(n) / t / sd) ** 2, nu))
-
-    def integrand(u: float) -> float:
-        s = sd * math.sqrt(float(stats.chi2.ppf(u, nu)) / nu)
-        hi = (margin - true_difference - t * s / math.sqrt(n)) / se
-        lo = (-margin - true_difference + t * s / math.sqrt(n)) / se
-        return float(max(stats.norm.cdf(hi) - stats.norm.cdf(lo), 0.0))
-
-    val, _ = integrate.quad(integrand, 0.0, u_max, limit=200)
+    x, w = _GAUSS
+    u = 0.5 * u_max * (x + 1)
+    s = sd * np.sqrt(stats.chi2.ppf(u, nu) / nu)
+    hi = (margin - true_difference - t * s / math.sqrt(n)) / se
+    lo = (-margin - true_difference + t * s / math.sqrt(n)) / se
+    val = 0.5 * u_max * float(np.sum(w * np.clip(stats.norm.cdf(hi) - stats.norm.cdf(lo), 0.0, None)))
     return float(min(max(val, 0.0), 1.0))
+
+
+# Gauss-Legendre nodes of tost_power: 400 points reproduce scipy's adaptive quad to < 1e-6
+# (tests/test_statistics.py compares the power with simulation, an independent method).
+_GAUSS = np.polynomial.legendre.leggauss(400)
 
 
 def seeds_for_equivalence(

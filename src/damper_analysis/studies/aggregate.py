@@ -233,22 +233,21 @@ def annotate(cases: pd.DataFrame, info: dict) -> pd.DataFrame:
 
 def summary_table(cases: pd.DataFrame, agreement: pd.DataFrame, trend: pd.DataFrame) -> pd.DataFrame:
     """results/summary.csv: one row per study x case x engine, with the paper's values, the
-    seed statistics, the agreement with the reference and the study's trend per engine."""
+    seed statistics, the agreement with the reference (studies/crosscheck.py: per measure
+    its verdict, relative difference, interval and margin; the case's verdict) and the
+    study's trend per engine."""
+    from damper_analysis.studies.crosscheck import case_verdicts
+
     keys = ["study", "case", "engine"]
-    agree_cols = [
-        "reference_mean",
-        "difference",
-        "relative_difference",
-        "tolerance",
-        "ratio_to_spread",
-        "agrees_with_reference",
-        "decay_time_agrees",
-        "energy_3periods_relative_difference",
-        "energy_3periods_agrees",
-        "known_cause",
-    ]
-    agree_cols = [c for c in agree_cols if c in agreement]
-    out = cases.merge(agreement[keys + agree_cols], on=keys, how="left")
+    out = cases.copy()
+    if len(agreement):
+        verdicts = case_verdicts(agreement)
+        for measure, g in agreement.groupby("measure", sort=False):
+            cols = ["relative_difference", "interval", "margin", "seeds_to_settle"]
+            verdicts = verdicts.merge(
+                g[keys + cols].rename(columns={c: f"{measure}_{c}" for c in cols}), on=keys, how="left"
+            )
+        out = out.merge(verdicts, on=keys, how="left")
     if len(trend):
         out = out.merge(
             trend[["study", "engine", "trend_matches_paper", "kendall_tau", "order", "paper_order"]],
@@ -297,8 +296,8 @@ def table2(summary: pd.DataFrame, info: dict, engines: list[str], reference: str
                 row[f"{e}_mean"] = r["decay_time_mean"]
                 row[f"{e}_std"] = r["decay_time_std"]
                 row[f"{e}_decayed"] = f"{int(r['n_decayed'])}/{int(r['n_seeds'])}"
-                if e != reference and "agrees_with_reference" in r:
-                    row[f"{e}_agrees"] = bool(r["agrees_with_reference"])
+                if e != reference and isinstance(r.get("verdict"), str):
+                    row[f"{e}_verdict"] = r["verdict"]
                 if "trend_matches_paper" in r:
                     row[f"{e}_trend_matches"] = r["trend_matches_paper"]
             rows.append(row)
@@ -306,20 +305,23 @@ def table2(summary: pd.DataFrame, info: dict, engines: list[str], reference: str
 
 
 def table2_html(t2: pd.DataFrame, engines: list[str]) -> str:
-    """Table 2 as a small HTML page (mean +- std (decayed seeds), trend per study)."""
+    """Table 2 as a small HTML page (mean and seed standard deviation (decayed seeds), trend
+    per study)."""
 
     def fmt(m: object, s: object) -> str:
         if not isinstance(m, float) or not math.isfinite(m):
             return "not decayed"
-        return f"{m:.2f} &plusmn; {s:.2f}" if isinstance(s, float) and math.isfinite(s) else f"{m:.2f}"
+        return f"{m:.2f} (sd {s:.2f})" if isinstance(s, float) and math.isfinite(s) else f"{m:.2f}"
 
     head = ["study", "case", "role", "paper simulated (s)", "paper measured (s)"]
     head += [f"{e} (s)" for e in engines] + [f"{e} trend = paper" for e in engines]
     lines = [
         "<html><head><meta charset='utf-8'><style>td,th{padding:2px 8px;border-bottom:1px solid #ccc}"
         "table{border-collapse:collapse;font-family:sans-serif;font-size:13px}</style></head><body>",
-        "<p>Decay time to the threshold, mean &plusmn; standard deviation over packing seeds "
-        "(n decayed/n seeds). Trend: the study's rank order of cases equals the paper's.</p>",
+        "<p>Decay time to the threshold: mean over the packing seeds that decayed (sd: their "
+        "standard deviation; n decayed/n seeds). Trend: the study's rank order of cases equals "
+        "the paper's. The engines' agreement with the reference (an interval and a verdict per "
+        "measure) is in agreement.csv.</p>",
         "<table><tr>" + "".join(f"<th>{h}</th>" for h in head) + "</tr>",
     ]
     for _, r in t2.iterrows():

@@ -1,20 +1,36 @@
-"""Engine agreement, judged against the spread over packing seeds, and trend checks.
+"""Engine agreement as equivalence within a margin stated before the runs, and trend checks.
 
 DEM packings are chaotic: two engines started from the same packing part ways after a few
-hundred collisions, and so do two seeds on one engine. An engine therefore *agrees* with
-the reference on a case when the difference of the seed means is no larger than the seed
-spread can explain:
+hundred collisions, and so do two seeds on one engine. So the cross-check asks, per case and
+measure, whether the ensemble of an engine's runs is shown to be the reference's within a
+margin delta (config `crosscheck.margins`, a fraction of the reference's mean, stated with
+why before the runs), by the two one-sided tests (Schuirmann 1987; results/statistics.py):
 
-    |mean_E - mean_R| <= max(z * SE, floor * mean_R),  SE = sqrt(s_E^2 / n_E + s_R^2 / n_R)
+- **agrees** when the 90 % t-CI of engine - reference lies inside +-delta (TOST at 5 %);
+- **differs** when the 95 % t-CI excludes 0 and lies wholly beyond +-delta;
+- **inconclusive** otherwise, with `seeds_to_settle`: the seeds (pairs) the measured
+  difference and spread say would settle it either way with 80 % probability.
 
-(s = standard deviation over seeds, n = number of seeds; the standard error of a
-difference of two means, e.g. Welch 1947). With one seed on an engine its s is taken as
-the reference's. `floor` keeps a relative tolerance when both spreads vanish (a
-deterministic verification case). `ratio_to_spread` = |difference| / pooled s says how
-many single-run spreads apart the engines are.
+More seeds make agreement easier to show when it is true, never harder, unlike a tolerance
+of z standard errors. Seeds are paired where the design pairs them (every engine runs the
+same seeds, whose packing is generated once, so seed k is one packing on every engine):
+the interval is the paired one over the seeds both sides ran (`n` pairs), and
+`pairing_gain` (Welch's half-width / the paired one) says whether the pairing helped; with
+fewer than 2 common seeds but 2 on each side the sides are compared unpaired (Welch).
+The relative scale divides by the reference's mean over the same seeds: the margin's own
+uncertainty is delta x its relative standard error (e.g. 5 % x 2 % on 30 seeds of 10 %
+spread), negligible against the interval.
+
+Censored and missing sides are named, never averaged: a run that did not decay has no
+decay time (a censored seed: its time is beyond the run), so a decay time with a censored
+seed on either side is inconclusive with the count in `note` (lengthen the run); a measure
+absent on both sides (a run shorter than 3 periods has no energy in 3 periods) is
+"not judged"; absent on one side only, inconclusive with the side named.
 
 The trend of a study is the rank order of its cases by mean decay time; it matches the
-paper when it equals the order of the paper's simulated values (Kendall's tau = 1).
+paper when it equals the order of the paper's simulated values (Kendall's tau = 1), and it
+is resolved when every neighbour pair differs by Welch's t-test at 5 % after Holm's
+correction over the study's neighbour pairs.
 """
 
 from __future__ import annotations
@@ -26,111 +42,177 @@ import numpy as np
 import pandas as pd
 
 from damper_analysis.model.scene import Scene, required
+from damper_analysis.results import statistics as st
 from damper_analysis.results.trace import Trace
 
-
-def _spread(std: float, other: float) -> float:
-    """A seed standard deviation, falling back to the other engine's when unknown (n = 1)."""
-    if math.isfinite(std):
-        return std
-    return other if math.isfinite(other) else 0.0
-
-
-def agreement(
-    cases: pd.DataFrame, reference: str, z: float = 2.0, floor: float = 0.02, value: str = "decay_time"
-) -> pd.DataFrame:
-    """One row per study x case x engine: the difference to the reference's mean `value`,
-    the tolerance from the seed spread, and whether the engine agrees. The reference's own
-    rows have difference 0 and agree by definition."""
-    rows = []
-    ref = cases[cases["engine"] == reference].set_index(["study", "case"])
-    for _, r in cases.iterrows():
-        key = (r["study"], r["case"])
-        if key not in ref.index:
-            raise ValueError(
-                f"no {reference} result for {key[0]}/{key[1]}: the cross-check needs the reference on every case"
-            )
-        rr = ref.loc[key]
-        m_e, m_r = r[f"{value}_mean"], rr[f"{value}_mean"]
-        s_e, s_r = r[f"{value}_std"], rr[f"{value}_std"]
-        # a decay time exists only for the seeds that decayed; any other value for every seed
-        count = "n_decayed" if value == "decay_time" else "n_seeds"
-        n_e, n_r = r[count], rr[count]
-        s_e, s_r = _spread(s_e, s_r), _spread(s_r, s_e)
-        se = math.sqrt(s_e**2 / max(n_e, 1) + s_r**2 / max(n_r, 1))
-        diff = m_e - m_r
-        tol = max(z * se, floor * abs(m_r)) if math.isfinite(m_r) else math.nan
-        pooled = math.sqrt(0.5 * (s_e**2 + s_r**2))
-        both = math.isfinite(m_e) and math.isfinite(m_r)
-        rows.append(
-            {
-                "study": r["study"],
-                "case": r["case"],
-                "engine": r["engine"],
-                "reference_mean": m_r,
-                "reference_std": rr[f"{value}_std"],
-                "engine_mean": m_e,
-                "engine_std": r[f"{value}_std"],
-                "difference": diff if both else math.nan,
-                "relative_difference": diff / m_r if both and m_r else math.nan,
-                "standard_error": se,
-                "tolerance": tol,
-                "ratio_to_spread": abs(diff) / pooled
-                if both and pooled > 0
-                else (0.0 if both and diff == 0 else math.nan),
-                # Not decayed in the run on one engine but decayed on the other: no agreement.
-                "agrees_with_reference": bool(both and abs(diff) <= tol) or r["engine"] == reference,
-                "complete": bool(r["n_decayed"] == r["n_seeds"] and rr["n_decayed"] == rr["n_seeds"]),
-            }
-        )
-    return pd.DataFrame(rows)
-
-
-# What an engine's agreement with the reference is judged on (issue 12): the decay time and
-# the energy dissipated in the first 3 periods. The energy reads the dynamics before the
-# packings' chaos parts the runs (its seed spread is 0.3-2 % over 3 seeds, the decay time's
-# 2-20 %), so it resolves a difference of law that the decay time's seed noise hides.
+# What an engine's agreement with the reference is judged on (issue 12): the energy
+# dissipated in the first 3 periods and the decay time. The energy reads the dynamics before
+# the packings' chaos parts the runs (its seed spread is 0.3-2 % over 3 seeds, the decay
+# time's 2-50 %), so it resolves a difference of law that the decay time's seed noise hides.
 ENERGY = "e_diss_3periods"
+MEASURES = (ENERGY, "decay_time")
+ALPHA = 0.05  # the TOST's level: 90 % intervals for equivalence, 95 % for a difference
+POWER = 0.8  # of the seeds_to_settle plan
+N_MAX = 100_000  # seeds_to_settle beyond this: not settled by any practical ensemble
+VERDICT = {"equivalent": "agrees", "different": "differs", "inconclusive": "inconclusive"}
+
+
+def _side(runs: pd.DataFrame, measure: str) -> pd.Series:
+    """One engine's values of `measure` per seed (index: seed)."""
+    return runs.set_index("seed")[measure].astype(float)
+
+
+def judge(
+    engine: pd.Series, reference: pd.Series, margin: float, censored: tuple[int, int] = (0, 0), alpha: float = ALPHA
+) -> dict:
+    """The verdict on one case and measure: `engine` and `reference` are the per-seed values
+    (index: seed; NaN where a run has none), `margin` the relative delta, `censored` the
+    counts of censored seeds (engine, reference). Returns the agreement table's columns."""
+    out: dict = {
+        "margin": margin,
+        "n": 0,
+        "interval_kind": "",
+        "reference_mean": math.nan,
+        "engine_mean": math.nan,
+        "difference": math.nan,
+        "relative_difference": math.nan,
+        "ci90_low": math.nan,
+        "ci90_high": math.nan,
+        "ci95_low": math.nan,
+        "ci95_high": math.nan,
+        "tost_p": math.nan,
+        "pairing_gain": math.nan,
+        "seeds_to_settle": math.nan,
+        "verdict": "inconclusive",
+        "interval": "",
+        "note": "",
+    }
+    fe, fr = engine[np.isfinite(engine)], reference[np.isfinite(reference)]
+    if censored != (0, 0):
+        out["note"] = (
+            f"censored: {censored[0]} of {len(engine)} seeds on the engine, {censored[1]} of {len(reference)} "
+            "on the reference did not decay within the run (the mean is not defined; lengthen the run)"
+        )
+        return out
+    if fe.empty and fr.empty:
+        out["verdict"], out["note"] = "not judged", "no value on either side (e.g. runs shorter than 3 periods)"
+        return out
+    if fe.empty or fr.empty:
+        out["note"] = (
+            f"no value on the {'engine' if fe.empty else 'reference'} (the other side has {max(len(fe), len(fr))})"
+        )
+        return out
+    common = fe.index.intersection(fr.index)
+    if len(common) >= 2:
+        e, r = fe.loc[common].to_numpy(), fr.loc[common].to_numpy()
+        scale = float(r.mean())
+        narrow, wide = st.paired_interval(e, r, 1 - 2 * alpha), st.paired_interval(e, r, 1 - alpha)
+        sd = float(np.std(e - r, ddof=1))
+        if len(common) >= 3:
+            out["pairing_gain"] = st.pairing(e, r, 1 - 2 * alpha).gain
+    elif len(fe) >= 2 and len(fr) >= 2:
+        e, r = fe.to_numpy(), fr.to_numpy()
+        scale = float(r.mean())
+        narrow, wide = st.welch_interval(e, r, 1 - 2 * alpha), st.welch_interval(e, r, 1 - alpha)
+        sd = math.sqrt(float(np.var(e, ddof=1)) + float(np.var(r, ddof=1)))
+    else:
+        e, r = fe.to_numpy(), fr.to_numpy()
+        out["reference_mean"], out["engine_mean"] = float(r.mean()), float(e.mean())
+        out["difference"] = out["engine_mean"] - out["reference_mean"]
+        out["relative_difference"] = out["difference"] / out["reference_mean"] if out["reference_mean"] else math.nan
+        out["n"] = f"{len(fe)} + {len(fr)}"
+        out["note"] = f"{len(fe)} seed(s) on the engine, {len(fr)} on the reference: an interval needs 2 on each side"
+        return out
+    if scale == 0:
+        out["note"] = "the reference's mean is 0: no relative margin"
+        return out
+    narrow, wide = narrow.scaled(1 / scale), wide.scaled(1 / scale)
+    out.update(
+        n=narrow.n_text(),
+        interval_kind=narrow.kind,
+        reference_mean=scale,
+        engine_mean=float(e.mean()),
+        difference=float(e.mean() - r.mean()),
+        relative_difference=narrow.estimate,
+        ci90_low=narrow.low,
+        ci90_high=narrow.high,
+        ci95_low=wide.low,
+        ci95_high=wide.high,
+        tost_p=st.tost(narrow, margin).p,
+        verdict=VERDICT[st.equivalence(narrow, wide, margin)],
+        interval=narrow.format(2, unit="%", scale=100),
+    )
+    if out["verdict"] == "inconclusive":
+        need = st.seeds_to_settle(narrow.estimate, sd / scale, margin, alpha, POWER, N_MAX)
+        out["seeds_to_settle"] = need
+        out["note"] = (
+            f"settled by ~{need} seeds"
+            if need <= N_MAX
+            else f"not settled by {N_MAX} seeds (the difference sits on the margin)"
+        ) + f" (measured difference {100 * narrow.estimate:+.2f} %, spread {100 * sd / scale:.2f} % per seed)"
+    return out
 
 
 def engine_agreement(
-    cases: pd.DataFrame,
+    runs: pd.DataFrame,
     reference: str,
-    z: float = 2.0,
-    floor: float = 0.02,
-    energy_floor: float = 0.01,
+    margins: dict[str, float],
     known: dict[str, dict[str, str]] | None = None,
+    alpha: float = ALPHA,
 ) -> pd.DataFrame:
-    """`agreement` on the decay time, with the energy dissipated in the first 3 periods
-    beside it (columns `decay_time_agrees`, `energy_3periods_*`): an engine agrees on a
-    case when both agree (the energy's tolerance floor is `energy_floor`). Cases without
-    the energy column (or runs shorter than 3 periods) are judged on the decay time alone.
+    """One row per study x case x engine (other than the reference) x measure of `margins`
+    (measure -> relative margin): `judge` on the runs (one row per run, columns study, case,
+    engine, seed, the measures, and `decayed` for the decay time).
 
     `known` (config `crosscheck.known_differences`: engine -> "study/case" -> text) names
     the measured cause of a difference found earlier; column `known_cause` carries it on
-    the rows that disagree, so the report says why (and an agreeing row says nothing)."""
-    out = _judged(cases, reference, z, floor, energy_floor)
+    the rows that do not agree, so the report says why (and an agreeing row says nothing)."""
     known = known or {}
-    out["known_cause"] = [
-        "" if ok else known.get(e, {}).get(f"{st}/{c}", "")
-        for e, st, c, ok in zip(out["engine"], out["study"], out["case"], out["agrees_with_reference"])
-    ]
-    return out
+    ref_runs = runs[runs["engine"] == reference]
+    rows = []
+    for (study, case, engine), g in runs.groupby(["study", "case", "engine"], sort=False):
+        if engine == reference:
+            continue
+        rr = ref_runs[(ref_runs["study"] == study) & (ref_runs["case"] == case)]
+        if rr.empty:
+            raise ValueError(
+                f"no {reference} result for {study}/{case}: the cross-check needs the reference on every case"
+            )
+        for measure, margin in margins.items():
+            if measure not in runs:
+                raise ValueError(f"crosscheck.margins names {measure!r}, which the runs table does not have")
+            censored = (0, 0)
+            if measure == "decay_time":
+                censored = (int((~g["decayed"].astype(bool)).sum()), int((~rr["decayed"].astype(bool)).sum()))
+            row = {"study": study, "case": case, "engine": engine, "measure": measure}
+            row.update(judge(_side(g, measure), _side(rr, measure), margin, censored, alpha))
+            row["known_cause"] = (
+                "" if row["verdict"] == "agrees" else known.get(str(engine), {}).get(f"{study}/{case}", "")
+            )
+            rows.append(row)
+    return pd.DataFrame(rows)
 
 
-def _judged(cases: pd.DataFrame, reference: str, z: float, floor: float, energy_floor: float) -> pd.DataFrame:
-    out = agreement(cases, reference, z=z, floor=floor)
-    out["decay_time_agrees"] = out["agrees_with_reference"]
-    if f"{ENERGY}_mean" not in cases:
-        return out
-    energy = agreement(cases, reference, z=z, floor=energy_floor, value=ENERGY)
-    for col in ("engine_mean", "reference_mean", "relative_difference", "tolerance"):
-        out[f"energy_3periods_{col}"] = energy[col].to_numpy()
-    # a run shorter than 3 periods has no such energy on either engine: not judged on it
-    judged = np.isfinite(energy["engine_mean"].to_numpy()) | np.isfinite(energy["reference_mean"].to_numpy())
-    out["energy_3periods_agrees"] = energy["agrees_with_reference"].to_numpy() | ~judged
-    out["agrees_with_reference"] = out["decay_time_agrees"] & out["energy_3periods_agrees"]
-    return out
+def case_verdicts(agreement: pd.DataFrame) -> pd.DataFrame:
+    """The agreement table one row per study x case x engine: each measure's verdict
+    (`<measure>_verdict`) and the case's, `verdict`: differs if a measure differs, agrees if
+    every judged measure agrees, else inconclusive."""
+    keys = ["study", "case", "engine"]
+    if agreement.empty:
+        return pd.DataFrame(columns=[*keys, "verdict"])
+    wide = agreement.pivot_table(index=keys, columns="measure", values="verdict", aggfunc="first", sort=False)
+    wide.columns = [f"{m}_verdict" for m in wide.columns]
+
+    def overall(verdicts: pd.Series) -> str:
+        judged = [v for v in verdicts if v != "not judged"]
+        if "differs" in judged:
+            return "differs"
+        return "agrees" if judged and all(v == "agrees" for v in judged) else "inconclusive"
+
+    wide["verdict"] = agreement.groupby(keys, sort=False)["verdict"].agg(overall)
+    cause = agreement.groupby(keys, sort=False)["known_cause"].agg(lambda c: next((x for x in c if x), ""))
+    wide["known_cause"] = cause
+    return wide.reset_index()
 
 
 def kendall_tau(a: list, b: list) -> float:
@@ -178,23 +260,30 @@ def trend(cases: pd.DataFrame, info: dict) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
-def _order_resolved(g: pd.DataFrame, order: list[str], z: float = 2.0) -> bool:
-    """Whether each neighbour pair of the engine's order is separated by more than z
-    standard errors (so the order is not a coin toss of the seeds)."""
+def _order_resolved(g: pd.DataFrame, order: list[str], alpha: float = ALPHA) -> bool:
+    """Whether each neighbour pair of the engine's order differs by Welch's t-test at level
+    alpha after Holm's correction over the study's neighbour pairs (so the order is not a
+    coin toss of the seeds). A case with a censored seed or fewer than 2 seeds cannot be."""
 
     def cell(case: str, column: str) -> float:
         return float(g[column].loc[case])  # via the column: g.loc[case, column] is typed as any scalar
 
+    p = []
     for a, b in itertools.pairwise(order):
-        ma, mb = cell(a, "decay_time_mean"), cell(b, "decay_time_mean")
-        if not (math.isfinite(ma) and math.isfinite(mb)):
+        if any(cell(c, "n_decayed") < max(cell(c, "n_seeds"), 2) for c in (a, b)):
             return False
-        sa = cell(a, "decay_time_std") if math.isfinite(cell(a, "decay_time_std")) else 0.0
-        sb = cell(b, "decay_time_std") if math.isfinite(cell(b, "decay_time_std")) else 0.0
-        se = math.sqrt(sa**2 / max(cell(a, "n_decayed"), 1) + sb**2 / max(cell(b, "n_decayed"), 1))
-        if mb - ma <= z * se:
+        iv = st.welch_from_summary(
+            cell(b, "decay_time_mean"),
+            cell(b, "decay_time_std"),
+            int(cell(b, "n_decayed")),
+            cell(a, "decay_time_mean"),
+            cell(a, "decay_time_std"),
+            int(cell(a, "n_decayed")),
+        )
+        if iv.estimate <= 0:
             return False
-    return True
+        p.append(st.p_value(iv))
+    return bool(np.all(st.holm(p) <= alpha))
 
 
 def drop_restitution(trace: Trace, scene: Scene) -> float:

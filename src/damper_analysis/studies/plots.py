@@ -218,30 +218,41 @@ def dissipation_plot(summary: pd.DataFrame, info: dict, engines: list[str], out:
 
 
 def agreement_plot(agreement: pd.DataFrame, info: dict, engines: list[str], reference: str, out: str | Path) -> None:
-    """Each engine's decay time relative to the reference on every case, with the
-    tolerance from the seed spread (a case agrees when its dot lies inside its bar)."""
+    """Each engine's difference from the reference on every case, one panel per measure of
+    the agreement table (studies/crosscheck.py): the 90 % t-CI as a bar, the margin +-delta
+    shaded; o = agrees (the CI inside the margin), x = differs, open = inconclusive."""
     pos, ticks, labels = _case_positions(agreement, info)
-    fig, ax = plt.subplots(figsize=(max(7, 0.75 * len(ticks) + 2), 3.6))
+    measures = list(dict.fromkeys(agreement["measure"])) if len(agreement) else []
+    fig, axes = plt.subplots(
+        len(measures) or 1, 1, figsize=(max(7, 0.75 * len(ticks) + 2), 3.2 * max(len(measures), 1))
+    )
+    axes = np.atleast_1d(axes)
     others = [e for e in engines if e != reference]
-    for k, engine in enumerate(others):
-        sel = agreement[agreement["engine"] == engine]
-        for _, r in sel.iterrows():
-            x = pos[(r["study"], r["case"])] + (k - (len(others) - 1) / 2) * 0.25
-            ref = r["reference_mean"]
-            if not math.isfinite(ref) or ref == 0:
-                continue
-            tol = 100 * r["tolerance"] / ref
-            ax.bar(x, 2 * tol, bottom=-tol, width=0.2, color=_color(engine), alpha=0.25)
-            d = 100 * r["relative_difference"]
-            if math.isfinite(d):
-                ax.plot(x, d, "o" if r["agrees_with_reference"] else "x", color=_color(engine), ms=5)
+    marker = {"agrees": "o", "differs": "x"}
+    for ax, measure in zip(axes, measures):
+        sel_m = agreement[agreement["measure"] == measure]
+        margin = 100 * float(sel_m["margin"].iloc[0])
+        ax.axhspan(-margin, margin, color="0.85", zorder=0)
+        for k, engine in enumerate(others):
+            for _, r in sel_m[sel_m["engine"] == engine].iterrows():
+                x = pos[(r["study"], r["case"])] + (k - (len(others) - 1) / 2) * 0.25
+                d, lo, hi = (100 * r[c] for c in ("relative_difference", "ci90_low", "ci90_high"))
+                if not math.isfinite(d):
+                    continue
+                if math.isfinite(lo) and math.isfinite(hi):
+                    ax.plot([x, x], [lo, hi], color=_color(engine), lw=2)
+                m = marker.get(r["verdict"], "o")
+                face = _color(engine) if r["verdict"] in marker else "white"
+                ax.plot(x, d, m, color=_color(engine), mfc=face, ms=5)
+        ax.axhline(0, color=_color(reference), lw=1)
+        ax.set_xticks(ticks, labels, rotation=30, ha="right", fontsize=8)
+        ax.set_ylabel(f"{measure} vs {reference} (%)", fontsize=8)
+        ax.set_title(f"{measure}: 90 % t-CI of the difference; shaded: the margin +-{margin:g} %", fontsize=9)
     for engine in others:
-        ax.plot([], [], "o", color=_color(engine), label=f"{engine} (x: outside the tolerance)")
-    ax.axhline(0, color=_color(reference), lw=1)
-    ax.set_xticks(ticks, labels, rotation=30, ha="right", fontsize=8)
-    ax.set_ylabel(f"decay time vs {reference} (%)")
-    ax.legend(fontsize=7)
-    ax.set_title("Engine agreement with the reference; bars: tolerance from the seed spread", fontsize=9)
+        axes[0].plot([], [], "o", color=_color(engine), label=f"{engine} (o agrees, x differs, open inconclusive)")
+    if others:
+        axes[0].legend(fontsize=7)
+    fig.tight_layout()
     _save(fig, out)
 
 
