@@ -17,12 +17,12 @@ The measurement of docs/results/agreement/README.md ("resin") was made with it.
 from __future__ import annotations
 
 import argparse
-import statistics
 import tempfile
 from pathlib import Path
 
 from damper_analysis.engines import get_engine
 from damper_analysis.model.scene import load_scene
+from damper_analysis.results.statistics import paired_interval
 
 # Scene overrides of each variant (dotted keys); the step variants scale the scene's own
 # step fraction by STEP_SCALE.
@@ -74,12 +74,11 @@ def main() -> None:
             print(
                 f"{variant} seed {seed}: reference {ref:.5f}, {args.engine} {other:.5f} ({diffs[-1]:+.4f})", flush=True
             )
-        se = statistics.stdev(diffs) / len(diffs) ** 0.5 if len(diffs) > 1 else float("nan")
-        print(
-            f"== {variant}: {args.engine} / reference - 1 = {statistics.mean(diffs):+.4f} +/- {se:.4f} "
-            f"(standard error over {len(diffs)} seeds)",
-            flush=True,
-        )
+        if len(diffs) > 1:
+            summary = paired_interval(diffs, [0.0] * len(diffs)).format(2, unit="%", scale=100)
+        else:
+            summary = f"{100 * diffs[0]:+.2f} % (one seed, no interval)"
+        print(f"== {variant}: {args.engine} / reference - 1 = {summary}", flush=True)
 
 
 if __name__ == "__main__":

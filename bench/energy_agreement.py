@@ -1,9 +1,10 @@
 """The energy the damper dissipates in its first 3 periods, on every engine and many packing
-seeds, at one numerical setting: do the engines agree within a target, at 2 standard errors?
+seeds, at one numerical setting: are the engines shown equivalent within a target?
 
 Each seed's packing is run on every engine (the same scene, the engine settles its own bed);
-the engine's relative difference to the reference is paired by seed, and its mean with 2
-standard errors over the seeds is printed beside the target. The run stops a little after
+the engine's relative difference to the reference is paired by seed, and its 90 % paired
+t-CI over the seeds is printed beside the target (inside it: equivalence shown by the two
+one-sided tests at 5 %). The run stops a little after
 the third period (3.5 periods of the box alone): the energy in 3 periods is all it reads.
 The setting is a resolved scene of a pipeline run (e.g. the accuracy study's converged
 one, `results/scenes/timestep/f010/seed1.yaml`); the seed is set per run.
@@ -15,7 +16,6 @@ one, `results/scenes/timestep/f010/seed1.yaml`); the seed is set per run.
 from __future__ import annotations
 
 import argparse
-import statistics
 import tempfile
 from pathlib import Path
 
@@ -25,6 +25,7 @@ from damper_analysis.engines import get_engine
 from damper_analysis.model.derived import natural_frequency
 from damper_analysis.model.scene import load_scene, required
 from damper_analysis.results.metrics import compute_metrics
+from damper_analysis.results.statistics import paired_interval
 
 
 def run_length(path: Path, periods: float) -> float:
@@ -73,13 +74,16 @@ def main() -> None:
         if engine == "reference":
             continue
         d = (table[engine] / table["reference"] - 1.0).dropna()
-        se2 = 2 * statistics.stdev(d) / len(d) ** 0.5 if len(d) > 1 else float("nan")
-        mean = statistics.mean(d)
-        inside = abs(mean) + se2 <= args.target
+        if len(d) < 2:
+            print(f"  {engine}: {100 * d.iloc[0]:+.3f} % on one seed: no interval", flush=True)
+            continue
+        # equivalence within the target (two one-sided tests at 5 %: the 90 % interval inside)
+        iv = paired_interval(d.to_numpy(), [0.0] * len(d), level=0.90)
+        inside = iv.inside(args.target)
         print(
-            f"  {engine}: {100 * mean:+.3f} % +/- {100 * se2:.3f} % (2 SE, {len(d)} seeds); "
-            f"|mean| + 2 SE {'<=' if inside else '>'} {100 * args.target:.2f} %: "
-            f"{'within the target' if inside else 'not shown within the target'}",
+            f"  {engine}: {iv.format(3, unit='%', scale=100)}; "
+            f"{'inside' if inside else 'not inside'} +-{100 * args.target:.2f} %: "
+            f"{'shown within the target' if inside else 'not shown within the target'}",
             flush=True,
         )
 

@@ -26,10 +26,11 @@ engine_seeds: {}
 # study (results/accuracy/recommended.yaml, `all_engines`) that holds 5 % on every engine,
 # contact softening E x 0.1 with a step of 0.2 of the (softened) critical step. Against
 # each engine's finest setting (stiff, 0.1) the energy dissipated in the first 3 periods
-# differs by -0.12 +/- 0.38 % (reference), -0.40 +/- 0.63 % (LIGGGHTS), +0.34 +/- 0.14 %
-# (YADE), 2 standard errors over the seeds; the decay time by -1.6 +/- 17 %, -1.4 +/- 3.3 %,
-# +3.3 +/- 1.0 %: the reference's decay-time error is not resolved (its seed spread is 8.7 %);
-# LIGGGHTS, with the same contact law and less seed noise, resolves it within 5 %.
+# differs by -0.12 % (reference), -0.40 % (LIGGGHTS), +0.34 % (YADE), 95 % paired t-CIs
+# [-0.94, +0.70], [-1.76, +0.96], [-0.55, +1.23] (n = 3, 3, 2 seeds); the decay time by
+# -1.6 %, -1.4 %, +3.3 %, 95 % paired t-CIs [-38, +35], [-8.5, +5.7], [-3.1, +9.7]: on these
+# seeds no engine's decay-time error is resolved, nor shown within 5 % (the setting was
+# chosen when the rule was |error| + 2 SE <= 5 %; the seed spread of the decay time is 3-9 %).
 # It costs 5.0x fewer steps than the finest setting (2.5x fewer than stiff at 0.2).
 # E x 0.01 is cheaper still but left out: lead would reach 5.3 % of its radius in overlap
 # at the expected impact speed, beyond the 5 % where Hertz's small-strain law holds.
@@ -71,10 +72,10 @@ crosscheck:
     e_diss_3periods:
       relative: 0.015
       why: >-
-        about the sum of two engines' discretisation errors at the default setting: the
-        accuracy study chose it where each engine's energy in 3 periods lies within ~1 % of its
-        finest setting's (LIGGGHTS -0.40 %, the reference +0.39 %, n = 3 each); a difference
-        inside the margin is the setting's own, beyond it the model's
+        about the sum of two engines' discretisation errors at the default setting: each
+        engine's energy in 3 periods lies within ~1 % of its finest setting's there
+        (docs/results/accuracy/table.csv: the reference +0.39 %, LIGGGHTS -0.40 %, n = 3
+        each), so a difference inside the margin is the setting's own, beyond it the model's
     decay_time:
       relative: 0.05
       why: >-

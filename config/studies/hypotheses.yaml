@@ -36,9 +36,10 @@ bootstrap: {resamples: 2000, seed: 0}
 # Every run of this study, after config/config.yaml's `overrides` (E x 0.1): a step of 0.5
 # of the softened critical step instead of 0.2, 2.5x fewer steps. The accuracy study
 # (README, "What accuracy costs") measured at E x 0.1, 0.5 against each engine's converged
-# setting: decay time +2.1 +/- 1.9 % on LIGGGHTS and +2.4 +/- 14 % (not resolved) on the
-# reference, energy in 3 periods -0.06 +/- 0.21 % (reference) and +0.38 +/- 0.10 %
-# (LIGGGHTS), 2 standard errors over 3 seeds: below every difference this study can
+# setting: decay time +2.1 % on LIGGGHTS (95 % paired t-CI [-2.0, +6.2], n = 3) and +2.4 %
+# on the reference (95 % paired t-CI [-27.7, +32.5], n = 3), energy in 3 periods -0.06 %
+# (reference; 95 % paired t-CI [-0.51, +0.39], n = 3) and +0.38 % (LIGGGHTS; [+0.16, +0.60],
+# n = 3): below every difference this study can
 # resolve with 6 seeds (the decay time's seed spread is 3-30 %). The accuracy study's
 # verdicts on the new measures are in results/accuracy/.
 overrides:

@@ -13,7 +13,7 @@ recommended:
       error_bound: 0.02107722079479071
       verdict: within noise
       resolved: false
-      why: decay_time error -0.15% is not resolved (+/- 1.96% over 3 seeds)
+      why: decay_time error -0.15% is not resolved (2 standard errors = 1.96%, n = 3)
     '0.05':
       study: timestep
       case: f020
@@ -29,7 +29,7 @@ recommended:
       error_bound: 0.10390559943050542
       verdict: within noise
       resolved: false
-      why: decay_time error +0.75% is not resolved (+/- 9.64% over 3 seeds)
+      why: decay_time error +0.75% is not resolved (2 standard errors = 9.64%, n = 3)
     '0.05':
       study: timestep
       case: f070

@@ -219,8 +219,8 @@ def _pick(g: pd.DataFrame, key: str, target: float, z: float) -> dict:
             }
             if wanted == "within noise":
                 rec["why"] = "; ".join(
-                    f"{m} error {r[f'{m}_error']:+.2%} is not resolved (+/- {z * r[f'{m}_error_se']:.2%} over "
-                    f"{int(r['n_seeds'])} seeds)"
+                    f"{m} error {r[f'{m}_error']:+.2%} is not resolved ({z:g} standard errors = "
+                    f"{z * r[f'{m}_error_se']:.2%}, n = {int(r['n_seeds'])})"
                     for m in METRICS
                     if abs(r[f"{m}_error"]) + z * r[f"{m}_error_se"] > target
                 )
