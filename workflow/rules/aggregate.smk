@@ -102,3 +102,20 @@ rule calibration_table:
         "../envs/damper.yaml"
     script:
         "../scripts/calibration_table.py"
+
+
+# A seed plan (config `seeds` as a plan, studies/seeds.py): the table behind each case's
+# seed count, for the record (the counts themselves are fixed when the workflow is planned).
+rule seed_plan:
+    output:
+        "results/summary/seed_plan.csv",
+    log:
+        "logs/seed_plan.log",
+    localrule: True
+    conda:
+        "../envs/damper.yaml"
+    params:
+        spec=lambda w: {**config["seeds"], "pilot": locate(config["seeds"]["pilot"])},
+        cases=[[s, c] for s, study in STUDIES.items() for c in study.cases],
+    script:
+        "../scripts/seed_plan.py"

@@ -9,7 +9,10 @@ from pathlib import Path
 import yaml
 from snakemake.utils import validate
 
+import pandas as pd
+
 from damper_analysis.studies import oblique, pipeline
+from damper_analysis.studies import seeds as study_seeds
 from damper_analysis.studies import tables as study_tables
 from damper_analysis.engines import get_engine
 from damper_analysis.model.yamlio import load_yaml
@@ -63,6 +66,18 @@ def enabled_engines():
     return engines
 
 
+def seed_plan():
+    """The seeds of every case when config `seeds` is a plan (studies/seeds.py: from the
+    interval a question needs and a pilot's spread), else None (a list: every case)."""
+    spec = config["seeds"]
+    if not isinstance(spec, dict):
+        return None
+    plan = study_seeds.SeedPlan.from_config({**spec, "pilot": locate(spec["pilot"])})
+    cases = [(s, c) for s, study in STUDIES.items() for c in study.cases]
+    pilot = pd.read_csv(plan.pilot)
+    return study_seeds.planned_seeds(plan, pilot, cases)
+
+
 STUDIES = load_studies(config["studies"])  # the paper's studies: Table 2, figures, calibration
 ENGINES = enabled_engines()
 # The accuracy study (accuracy.smk) runs through the same rules on its own engines and
@@ -72,7 +87,12 @@ ACC_STUDIES = load_studies([ACC["study"]]) if ACC.get("study") else {}
 ACC_ENGINES = [e for e in ACC.get("engines", []) if not config.get("skip_unavailable_engines") or available(e)]
 pipeline.check_config(config, ENGINES, STUDIES, ACC_STUDIES)
 RUN_STUDIES = {**STUDIES, **ACC_STUDIES}  # every study whose cases the run rules expand
-SEEDS = [int(s) for s in config["seeds"]]
+SEED_PLAN = seed_plan()  # None, or (study, case) -> its seeds (config `seeds` as a plan)
+SEEDS = (
+    sorted({seed for seeds in SEED_PLAN.values() for seed in seeds})
+    if SEED_PLAN is not None
+    else [int(s) for s in config["seeds"]]
+)
 CAL = config["calibration"]
 VER = config["verification"]
 OVERRIDES = config.get("overrides") or {}
@@ -120,7 +140,7 @@ def validate_every_case():
         if not engines:
             continue
         for cname, case in study.cases.items():
-            seed = seeds_of(engines[0], sname)[0]
+            seed = seeds_of(engines[0], sname, cname)[0]
             overrides = study_tables.case_overrides(case, seed, extra, fitted)
             check(f"study {sname!r}, case {cname!r}", study.base, overrides, engines)
     for vcase, e in VCASES.items():
@@ -143,10 +163,14 @@ RUN = "results/runs/{study}/{case}/{engine}/seed{seed}"
 SCENE = "results/scenes/{study}/{case}/seed{seed}.yaml"
 
 
-def seeds_of(engine, study=None):
-    """The seeds an engine runs in a study: all, or the first `engine_seeds[engine]`."""
+def seeds_of(engine, study=None, case=None):
+    """The seeds an engine runs in a study (a case's own under a seed plan): all, or the
+    first `engine_seeds[engine]`."""
     block = ACC if study in ACC_STUDIES else config
-    seeds = [int(s) for s in block["seeds"]]
+    if block is config and SEED_PLAN is not None:
+        seeds = SEED_PLAN[(study, case)] if case is not None else SEEDS
+    else:
+        seeds = [int(s) for s in block["seeds"]]
     n = (block.get("engine_seeds") or {}).get(engine)
     return seeds[:n] if n else seeds
 
@@ -157,7 +181,7 @@ def engines_of(study):
 
 def run_keys(study):
     """(case, engine, seed) of every run of a study."""
-    return [(c, e, seed) for c in RUN_STUDIES[study].cases for e in engines_of(study) for seed in seeds_of(e, study)]
+    return [(c, e, seed) for c in RUN_STUDIES[study].cases for e in engines_of(study) for seed in seeds_of(e, study, c)]
 
 
 def runs_of(study, output):
@@ -168,9 +192,9 @@ def runs_of(study, output):
 
 
 def scenes_of(study):
-    seeds = sorted({seed for _, _, seed in run_keys(study)})
     pattern = rules.resolve_scene.output[0]
-    return [pattern.format(study=study, case=c, seed=seed) for c in RUN_STUDIES[study].cases for seed in seeds]
+    pairs = dict.fromkeys((c, seed) for c, _, seed in run_keys(study))
+    return [pattern.format(study=study, case=c, seed=seed) for c, seed in pairs]
 
 
 def calibrated(study):
@@ -293,6 +317,8 @@ def final_outputs():
     """The targets of `all`: the summary, Table 2, the figures of the report, and the
     calibration, verification and accuracy tables when they are enabled."""
     out = [*rules.summary.output, rules.crosscheck.output.agreement, *rules.plot_summary.output]
+    if SEED_PLAN is not None:
+        out.append(rules.seed_plan.output[0])
     out += expand(rules.plot_decay.output[0], study=STUDIES)
     out += expand(rules.plot_damping.output[0], study=STUDIES)  # issue 15
     out += expand(rules.plot_energy_budget.output[0], study=STUDIES)

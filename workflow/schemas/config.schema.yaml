@@ -18,14 +18,39 @@ properties:
     type: boolean
     default: false
   seeds:
-    type: array
-    description: packing seeds (particles.seed) run for every case
-    items: {type: integer, minimum: 0}
-    minItems: 1
-    uniqueItems: true
+    description: >-
+      packing seeds (particles.seed) run for every case, or a plan that gives each case the
+      seeds its question needs from a pilot's measured spread (studies/seeds.py)
+    oneOf:
+      - type: array
+        items: {type: integer, minimum: 0}
+        minItems: 1
+        uniqueItems: true
+      - type: object
+        additionalProperties: false
+        properties:
+          pilot: {type: string, description: an earlier ensemble's runs table (runs.csv)}
+          question: {type: string, enum: [equivalence, half_width]}
+          measures:
+            type: object
+            description: measure -> relative margin (equivalence) or half-width (half_width)
+            minProperties: 1
+            additionalProperties: {type: number, exclusiveMinimum: 0}
+          engines:
+            type: array
+            items: {type: string}
+            minItems: 1
+            maxItems: 2
+          first: {type: integer, minimum: 0, description: the plan's seeds are first, first + 1, ...}
+          min: {type: integer, minimum: 2}
+          max: {type: integer, minimum: 2}
+          power: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
+          alpha: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 0.5}
+          level: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
+        required: [pilot, measures]
   engine_seeds:
     type: object
-    description: an engine runs only the first N of `seeds` (a slow engine on fewer seeds); default {}, every engine on every seed
+    description: an engine runs only the first N of `seeds` (of each case's, under a plan; a slow engine on fewer seeds); default {}, every engine on every seed
     additionalProperties: {type: integer, minimum: 1}
     default: {}
   overrides:
