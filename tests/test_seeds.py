@@ -30,18 +30,18 @@ PLAN = {"pilot": "x", "measures": {"m": 0.05}, "engines": ["reference", "liggght
 
 
 def test_an_equivalence_plan_asks_the_tost_for_its_seeds():
-    """Spread 6 % against a 5 % margin: the TOST's 80 % power n (statistics module), here 15;
-    spread 1 %: fewer than the minimum, so the minimum; 20 %: more than the budget, capped
-    and flagged."""
+    """Spread 6 % against a 5 % margin: the TOST's 80 % power n (statistics module), 14;
+    spread 1 %: fewer than the minimum, so the minimum; 12 %: more than the budget (40),
+    capped and flagged; 20 %: beyond reach (more than 2 x the budget): it does not set the
+    count, which falls to the minimum."""
     plan = SeedPlan.from_config(PLAN)
-    table = plan_table(plan, _pilot({"a": 0.06, "b": 0.01, "c": 0.20}), [("s", "a"), ("s", "b"), ("s", "c")])
-    t = table.set_index("case")
+    cases = [("s", "a"), ("s", "b"), ("s", "c"), ("s", "d")]
+    t = plan_table(plan, _pilot({"a": 0.06, "b": 0.01, "c": 0.12, "d": 0.20}), cases).set_index("case")
     assert t.loc["a", "pilot_spread"] == pytest.approx(0.06)
-    assert (
-        t.loc["a", "needed"] == st.seeds_for_equivalence(0.06, 0.05) and t.loc["a", "planned"] == t.loc["a", "needed"]
-    )
+    assert t.loc["a", "needed"] == st.seeds_for_equivalence(0.06, 0.05) == t.loc["a", "planned"]
     assert t.loc["b", "planned"] == 4 and not t.loc["b", "capped"]
-    assert t.loc["c", "planned"] == 40 and t.loc["c", "capped"] and t.loc["c", "needed"] > 40
+    assert 40 < t.loc["c", "needed"] <= 80 and t.loc["c", "planned"] == 40 and t.loc["c", "capped"]
+    assert t.loc["d", "needed"] > 80 and not t.loc["d", "in_reach"] and t.loc["d", "planned"] == 4
     seeds = planned_seeds(plan, _pilot({"a": 0.06, "b": 0.01}), [("s", "a"), ("s", "b")])
     assert seeds[("s", "b")] == [101, 102, 103, 104]  # disjoint from the pilot's seeds 1-4
 

@@ -6,9 +6,11 @@
 # periods, 5 % on the decay time) by the two one-sided tests at 5 % with 80 % power if the
 # true difference is 0, at the per-seed spread the default run's 3 seeds measured
 # (the pilot, docs/results/agreement/runs.csv). A case takes the larger of its two measures'
-# counts, at least 6 and at most 24 (the budget: ~2.9 CPU-h on this machine, the sum of the
-# planned runs at the default run's measured CPU per run). The seeds are 101 on, none of the
-# pilot's, so each verdict comes from seeds that did not choose their own number.
+# counts, at least 6 and at most 16; a measure that would need more than 2 x 16 seeds is out
+# of reach and does not set the count (the budget: ~1.7 CPU-h, the planned runs at the
+# default run's measured CPU per run, stop 25; the machine is shared by six sessions). The
+# seeds are 101 on, none of the pilot's, so each verdict comes from seeds that did not choose
+# their own number.
 engines: [reference, liggghts]
 seeds:
   pilot: docs/results/agreement/runs.csv
@@ -17,7 +19,8 @@ seeds:
   measures: {e_diss_3periods: 0.015, decay_time: 0.05}
   first: 101
   min: 6
-  max: 24
+  max: 16
+  reach: 2
   power: 0.8
   alpha: 0.05
 verification:

@@ -44,6 +44,7 @@ properties:
           first: {type: integer, minimum: 0, description: the plan's seeds are first, first + 1, ...}
           min: {type: integer, minimum: 2}
           max: {type: integer, minimum: 2}
+          reach: {type: number, minimum: 1, description: a measure needing more than reach x max seeds is out of reach}
           power: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
           alpha: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 0.5}
           level: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
@@ -227,6 +228,17 @@ properties:
         items: {type: string}
         minItems: 1
         description: run only these sets (and the sets they read runs or calibrations from); default every set
+      seeds:
+        type: array
+        items: {type: integer, minimum: 0}
+        minItems: 2
+        uniqueItems: true
+        description: packing seeds instead of the study file's (a replicate on a second, disjoint sample)
+      replicate_of:
+        type: string
+        description: >-
+          the verdicts table (verdicts.csv) of a first sample on other seeds; results/hypotheses/replication.csv
+          then says which verdicts replicate
     required: [study]
   forced:
     type: object

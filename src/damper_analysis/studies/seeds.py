@@ -10,7 +10,8 @@ The pipeline's `seeds` is either a list (every case runs those seeds) or a plan:
       engines: [reference, liggghts]           # equivalence: the pair compared
       first: 101                               # seeds first, first + 1, ... (not the pilot's)
       min: 6
-      max: 24
+      max: 16
+      reach: 2                                 # a measure needing > reach x max is out of reach
 
 - `equivalence`: the seeds whose two one-sided tests (alpha, 90 % intervals) show the
   engines' paired difference inside +-margin (the measure's value, relative to the first
@@ -19,8 +20,10 @@ The pipeline's `seeds` is either a list (every case runs those seeds) or a plan:
 - `half_width`: the seeds whose `level` t-interval of one engine's mean is no wider than
   +-half_width (relative) at the pilot's spread (`statistics.seeds_for_half_width`).
 
-A case takes the largest count over its measures, within [min, max] (the cap is the budget;
-the plan table says what the question would have needed). The pilot's seeds are not reused:
+A case takes the largest count over the measures within reach, within [min, max] (the cap is
+the budget); a measure that would need more than `reach` x max seeds is out of reach and
+does not set the count (seeds spent on it would not settle it). The plan table says what
+each question would have needed. The pilot's seeds are not reused:
 a verdict comes from seeds that did not choose their own number, so its error rate is the
 test's (a fixed n given the pilot). A pilot of few seeds gives a rough spread (2 degrees of
 freedom on 3 seeds: the true spread may well be twice the measured), which is why the plan
@@ -51,6 +54,7 @@ class SeedPlan:
     first: int = 1
     min: int = 3
     max: int = 24
+    reach: float = 2.0
     power: float = 0.8
     alpha: float = 0.05
     level: float = 0.95
@@ -75,6 +79,7 @@ class SeedPlan:
             first=int(spec.get("first", 1)),
             min=lo,
             max=hi,
+            reach=float(spec.get("reach", 2.0)),
             power=float(spec.get("power", 0.8)),
             alpha=float(spec.get("alpha", 0.05)),
             level=float(spec.get("level", 0.95)),
@@ -133,7 +138,9 @@ def plan_table(plan: SeedPlan, pilot: pd.DataFrame, cases: list[tuple[str, str]]
     out = pd.DataFrame(rows)
     if out.empty:
         return out
-    case_n = out.groupby(["study", "case"], sort=False)["needed"].transform("max")
+    out["in_reach"] = out["needed"] <= plan.reach * plan.max
+    wanted = out["needed"].where(out["in_reach"], plan.min)
+    case_n = wanted.groupby([out["study"], out["case"]], sort=False).transform("max")
     out["planned"] = np.clip(case_n, plan.min, plan.max).astype(int)
     out["capped"] = out["needed"] > out["planned"]
     return out
