@@ -143,6 +143,7 @@ rule hyp_metrics:
 rule hypothesis_tables:
     input:
         study=locate(HYP["study"]) if HYP_STUDY else [],
+        first_sample=locate(HYP["replicate_of"]) if HYP.get("replicate_of") else [],
         metrics=expand("results/hypotheses/metrics/{hset}.csv", hset=HYP_SETS),
         calibrations=(
             [HYP_CAL.format(hset=s, study=st) for s, st in HYP_STUDY.calibrations()]
@@ -176,6 +177,7 @@ rule hypothesis_tables:
             caption="../report/hypotheses.rst",
             category="10. What reproduces the paper",
         ),
+        replication="results/hypotheses/replication.csv",
         thresholds="results/hypotheses/thresholds.csv",
         headline=report(
             "results/hypotheses/headline.yaml",

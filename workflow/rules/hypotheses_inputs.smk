@@ -7,7 +7,9 @@ from damper_analysis.results.metrics import sensitivity_thresholds
 
 HYP = config.get("hypotheses") or {}
 HYP_STUDY = (
-    hypotheses_lib.load_hypotheses(locate(HYP["study"]), OVERRIDES, HYP.get("sets")) if HYP.get("study") else None
+    hypotheses_lib.load_hypotheses(locate(HYP["study"]), OVERRIDES, HYP.get("sets"), HYP.get("seeds"))
+    if HYP.get("study")
+    else None
 )
 if HYP_STUDY and HYP_STUDY.confirm.get("set") and HYP_STUDY.confirm.get("engine") not in ENGINES:
     # the confirming engine is not run here (not in `engines`, or left out as unavailable)

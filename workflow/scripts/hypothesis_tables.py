@@ -5,6 +5,7 @@ import pandas as pd
 import yaml
 
 from damper_analysis.studies import hypotheses as H
+from damper_analysis.studies import verdicts as V
 from damper_analysis.studies.calibration import read_calibration_record
 from damper_analysis.studies.job import logged
 from damper_analysis.studies.plots import hypotheses_plot
@@ -27,6 +28,9 @@ def tables() -> None:
         calibrations.setdefault(name, {})[study] = read_calibration_record(path)
     verdicts = H.verdicts(hs, runs, calibrations)
     verdicts.to_csv(sm.output.verdicts, index=False)
+    # a first seed sample's verdicts beside these (config hypotheses.replicate_of): which replicate
+    first = pd.read_csv(sm.input.first_sample) if sm.input.first_sample else verdicts.iloc[0:0]
+    V.replication(first, verdicts).to_csv(sm.output.replication, index=False)
     thresholds = []
     for name, g in runs.groupby("set", sort=False):
         t = threshold_orders(g, H.study_info(hs.set(name)), list(p.thresholds))

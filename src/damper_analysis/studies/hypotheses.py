@@ -204,18 +204,21 @@ def _sweep_cases(study: Study, spec: dict) -> dict[str, Case]:
     return out
 
 
-def load_hypotheses(path: str | Path, extra: dict | None = None, only: list[str] | None = None) -> HypothesisStudy:
+def load_hypotheses(
+    path: str | Path, extra: dict | None = None, only: list[str] | None = None, seeds: list[int] | None = None
+) -> HypothesisStudy:
     """Read a hypothesis study file; `extra` is the pipeline config's `overrides` (used to
     check which cases the scene model refuses under each set). `only` keeps these sets and
     the sets they read runs or calibrations from (a shorter study; the baseline set is kept
-    when it is among them, else the headline choice falls to the first kept set)."""
+    when it is among them, else the headline choice falls to the first kept set). `seeds`
+    replaces the file's packing seeds (a replicate on a second, disjoint sample)."""
     path = Path(path)
     try:
         raw = yaml.safe_load(path.read_text())
     except OSError as err:
         raise StudyError(f"cannot read hypothesis study {path}: {err.strerror}") from None
     paper = study_table(path.parent / raw["paper"])
-    seeds = tuple(int(s) for s in raw["seeds"])
+    seeds_ = tuple(int(s) for s in (seeds or raw["seeds"]))
     common = compose(extra, raw.get("overrides"))
     sets: dict[str, HypothesisSet] = {}
     measure = raw.get("measure", "fit")
@@ -241,7 +244,7 @@ def load_hypotheses(path: str | Path, extra: dict | None = None, only: list[str]
     return HypothesisStudy(
         path=path,
         sets=sets,
-        seeds=seeds,
+        seeds=seeds_,
         engine=raw.get("engine", "reference"),
         confirm=confirm,
         bootstrap=raw.get("bootstrap") or {"resamples": 2000, "seed": 0},
