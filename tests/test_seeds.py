@@ -7,7 +7,9 @@ import numpy as np
 import pandas as pd
 import pytest
 import yaml
-from test_workflow import REPO, planned_jobs, snakemake
+from conftest import ROOT as REPO
+from conftest import snakemake
+from test_workflow import planned_jobs
 
 from damper_analysis.results import statistics as st
 from damper_analysis.studies.seeds import SeedPlan, plan_table, planned_seeds

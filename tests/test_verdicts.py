@@ -31,7 +31,7 @@ def test_a_replicate_runs_the_study_on_its_own_seeds():
     """config hypotheses.seeds replaces the study file's seeds: the replicate's runs are on
     those seeds only, disjoint from the first sample's."""
     import yaml
-    from test_workflow import REPO
+    from conftest import ROOT as REPO
 
     from damper_analysis.studies import hypotheses as H
 
