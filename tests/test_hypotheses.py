@@ -141,6 +141,27 @@ def test_scores_of_runs_whose_order_is_known(hs):
     assert censored["order"] is None and math.isnan(censored["kendall_tau"]) and censored["not_decayed"] == "d8"
 
 
+def test_a_case_or_seed_without_any_value_is_censored_not_dropped(hs):
+    """A case whose knee was identified in no seed stays in the table as not decayed (a
+    pivot dropped it: the knee rows gave tau NaN from two cases with all_finite True), and
+    a seed without any value keeps its column."""
+    study = hs.set("today").studies["size"]
+    runs = synthetic_runs({"d4": 1.3, "d5": 1.5, "d8": 1.6}, 1e-3)
+    runs.loc[runs["case"] == "d5", "knee_time"] = math.nan
+    knee = H.score(runs, study, "knee", 200)
+    assert knee["n_cases"] == 3 and knee["not_decayed"] == "d5" and not knee["all_finite"]
+    assert knee["order"] is None and math.isnan(knee["kendall_tau"]) and math.isnan(knee["p_order"])
+    # the other measures of the same runs are untouched: every value finite, tau read
+    fit = H.score(runs, study, "fit", 200)
+    assert fit["all_finite"] and fit["kendall_tau"] == 1 and fit["n_cases"] == 3
+    runs.loc[runs["seed"] == 4, "fit_decay_time"] = math.nan
+    by_seed = H.score(runs, study, "fit", 200)
+    assert by_seed["n_seeds"] == 6 and not by_seed["all_finite"] and by_seed["not_decayed"] == "d4 d5 d8"
+    # the paired comparison with that case says why it has no values
+    c = H.compare(runs, "knee_time", "d4", "d5")
+    assert math.isnan(c.p) and c.interval.startswith("0 seeds with both values")
+
+
 def verdict_of(s, runs, i, calibration=None, measure="fit"):
     return H.set_verdicts(s, runs, calibration or {}, measure)[i][1]
 

@@ -357,8 +357,12 @@ def fit_overrides(hs: HypothesisStudy, name: str, study: str, extra: dict | None
 
 
 def _values(runs: pd.DataFrame, column: str) -> pd.DataFrame:
-    """cases x seeds table of one measure (NaN where a run has no value)."""
-    return runs.pivot_table(index="case", columns="seed", values=column, aggfunc="first")
+    """cases x seeds table of one measure, every case and seed of `runs` kept (NaN where a
+    run has no value; a pivot_table would drop a case or seed without any, and the case
+    that never decayed would vanish from the order instead of censoring it)."""
+    cases, seeds = list(dict.fromkeys(runs["case"])), sorted(set(runs["seed"]))
+    first = runs.groupby(["case", "seed"], sort=False)[column].first()
+    return first.unstack("seed").reindex(index=cases, columns=seeds)
 
 
 def _order(means: pd.Series) -> list[str]:
