@@ -111,27 +111,31 @@ def test_tiny_forced_study_on_every_engine(tiny_pipeline):
     assert (tmp_path / "results" / "report" / "forced_response.png").stat().st_size > 10_000
     low, high = runs[runs["gamma"] == 0.1], runs[runs["gamma"] == 2.0]
     # 12 spheres on a floor that holds ~60: each rolls alone at Gamma = 0.1 < 3.5 mu, so the
-    # fill's effective mass is 2/7 of its mass (measured 0.2865 on all three) and it
-    # dissipates nothing (eta <= 2e-4 measured, YADE's tangential dashpot)
-    assert low["effective_mass_ratio"].to_numpy() == pytest.approx(2 / 7, rel=0.02)
+    # fill's effective mass is 2/7 of its mass (measured 0.28653 on all three, 2.8e-3 above
+    # 2/7: the fit's one-harmonic model, not an engine error, so the bound is the model's, 0.01)
+    # and it dissipates nothing (eta <= 2e-4 measured, YADE's tangential dashpot)
+    assert low["effective_mass_ratio"].to_numpy() == pytest.approx(2 / 7, rel=0.01)
     assert (low["loss_factor"].abs() < 1e-3).all()
     # Gamma = 2: every sphere slips; the fit agrees between the engines (lone spheres in
-    # Coulomb slip are not chaotic: measured to 1e-9) and the fill damps (eta 0.107)
+    # Coulomb slip are not chaotic: measured to 1.7e-11 between all three; 1e-9 leaves room
+    # for another machine's round-off, a slip of a law or a mapping moves it by far more) and
+    # the fill damps (eta 0.107)
     for col in ("effective_mass_ratio", "effective_damping", "loss_factor"):
         values = high[col].to_numpy()
-        assert values == pytest.approx(values[0], rel=0.02), col
+        assert values == pytest.approx(values[0], rel=1e-9), col
     assert (high["loss_factor"] > 0.05).all()
     # the resonance sweep's tiny version: the empty box on its closed-form orbit on every
-    # engine (it starts there; measured to within 1e-3), the filled one beside it
+    # engine (it starts there; measured within 1.6e-4 over 3 cycles, asked 2e-3), the filled
+    # one beside it
     res = pd.read_csv(tmp_path / "results" / "forced" / "resonance_runs.csv")
     assert len(res) == 2 * 3
     empty, filled = res[res["fill"] == "without"], res[res["fill"] == "with"]
-    assert empty["amplitude"].to_numpy() == pytest.approx(empty["closed_form_empty"].to_numpy(), rel=0.01)
+    assert empty["amplitude"].to_numpy() == pytest.approx(empty["closed_form_empty"].to_numpy(), rel=2e-3)
     assert (filled["cycles"] == 3).all()
     # 12 lone spheres in Coulomb slip are not chaotic: the engines' filled amplitudes agree
-    # (measured to 1.6e-4; 1.370 mm against the empty box's 1.299 mm at 9.5 Hz, just below
-    # this light fill's locked natural frequency 9.91 Hz, so the fill's mass raises it)
-    assert filled["amplitude"].to_numpy() == pytest.approx(filled["amplitude"].iloc[0], rel=0.01)
+    # (measured to 1.6e-4, asked 2e-3; 1.370 mm against the empty box's 1.299 mm at 9.5 Hz,
+    # just below this light fill's locked natural frequency 9.91 Hz, so the fill's mass raises it)
+    assert filled["amplitude"].to_numpy() == pytest.approx(filled["amplitude"].iloc[0], rel=2e-3)
     reduction = pd.read_csv(tmp_path / "results" / "summary" / "forced_amplitude_reduction.csv")
     assert set(reduction["engine"]) == {"reference", "liggghts", "yade"}
     assert (tmp_path / "results" / "report" / "forced_frequency_response.png").stat().st_size > 10_000
