@@ -41,7 +41,8 @@ from scipy import stats
 
 # What every printed interval carries (a results table or README without it is an error;
 # tests/test_intervals_labelled.py): "<level> % <kind>", kind one of KINDS, then "n = ...".
-KINDS = ("t-CI", "paired t-CI", "Welch t-CI", "bootstrap CI", "Stein t-CI")
+# "regression t-CI": a linear model's t-interval (results/regression.py, the pooled errors).
+KINDS = ("t-CI", "paired t-CI", "Welch t-CI", "bootstrap CI", "Stein t-CI", "regression t-CI")
 LABEL = re.compile(r"(?P<level>\d+(?:\.\d+)?) % (?P<kind>" + "|".join(re.escape(k) for k in KINDS) + r")")
 
 
