@@ -146,7 +146,7 @@ def pareto_front(table: pd.DataFrame, error: str = "bound") -> pd.DataFrame:
     """Per engine, the settings no other setting beats in both cost and error: sorted by
     seconds, each with a smaller error than every cheaper one."""
     t = table.copy()
-    if error == "bound":
+    if error == "bound" and "bound" not in t:
         t["bound"] = t.apply(error_bound, axis=1)
     front = []
     for _, g in t.sort_values("seconds").groupby("engine", sort=False):
@@ -219,8 +219,8 @@ def _pick(g: pd.DataFrame, key: str, target: float, z: float) -> dict:
             }
             if wanted == "within noise":
                 rec["why"] = "; ".join(
-                    f"{m} error {r[f'{m}_error']:+.2%} is not resolved ({z:g} standard errors = "
-                    f"{z * r[f'{m}_error_se']:.2%}, n = {int(r['n_seeds'])})"
+                    f"{m} error {r[f'{m}_error']:+.2%} is not resolved (+/- {z * r[f'{m}_error_se']:.2%} over "
+                    f"{int(r['n_seeds'])} seeds)"
                     for m in METRICS
                     if abs(r[f"{m}_error"]) + z * r[f"{m}_error_se"] > target
                 )

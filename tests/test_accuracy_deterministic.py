@@ -1,0 +1,110 @@
+"""The deterministic comparison of the accuracy study (studies/accuracy_deterministic.py):
+one released bed, the same rows, an exactly zero difference between identical settings and
+a difference that shrinks with the step (real short reference runs; results/divergence.py's
+own closed-form tests are tests/test_divergence.py)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+import pytest
+from conftest import SCENES
+
+from damper_analysis.engines import get_engine
+from damper_analysis.model.scene import load_scene
+from damper_analysis.results.divergence import difference
+from damper_analysis.results.trace import Trace
+from damper_analysis.studies.accuracy_deterministic import (
+    Setting,
+    bed_positions,
+    bed_scene,
+    comparison,
+    exact_step,
+    separated,
+)
+
+ROW = 1e-4  # s between rows: the steps are made to divide it
+DURATION = 1e-3  # s: inside the step horizon (the errors stay ordered by the step ~2 ms)
+
+
+def test_exact_step_divides_the_row_interval():
+    dt = exact_step(2.9953e-7, ROW)
+    assert dt <= 2.9953e-7 and ROW / dt == pytest.approx(round(ROW / dt), abs=1e-9)
+
+
+def test_separated_moves_overlapping_spheres_apart_by_little():
+    r = 0.002
+    low, high = np.array([-0.01, -0.01, r]), np.array([0.01, 0.01, 0.02])
+    pos = np.array([[0.0, 0.0, r], [2 * r - 2e-8, 0.0, r], [0.0, 2 * r - 1e-8, r]])
+    out, moved = separated(pos, r, low, high)
+    dist = np.linalg.norm(out[:, None] - out[None], axis=2) + np.eye(3)
+    assert dist.min() >= 2 * r and moved < 1e-7
+
+
+@pytest.fixture(scope="module")
+def bed_runs(tmp_path_factory):
+    """The baseline's bed of seed 1 settled once, then run from it on the reference at
+    four steps (one of them twice) for DURATION s."""
+    base = load_scene(SCENES / "baseline.yaml", {"container": {"damper": 0.59}})
+    pos, moved = bed_positions(base)
+    runs = {}
+    for name, f in [("f0.05", 0.05), ("f0.1", 0.1), ("again", 0.1), ("f0.2", 0.2), ("f0.4", 0.4)]:
+        setting = load_scene(
+            SCENES / "baseline.yaml", {"container": {"damper": 0.59}, "numerics": {"timestep_fraction": f}}
+        )
+        scene = bed_scene(setting, pos, DURATION, ROW)
+        runs[Setting(name, f, 1.0)] = get_engine("reference").run(scene, tmp_path_factory.mktemp(name))
+    return runs, moved
+
+
+def test_the_released_bed_is_the_settled_one(bed_runs):
+    _, moved = bed_runs
+    assert moved < 1e-6  # m: the separation moved no sphere by more than 1/4000 of its radius
+
+
+def test_identical_settings_compare_exactly_zero(bed_runs):
+    runs, _ = bed_runs
+    by_name = {s.name: tr for s, tr in runs.items()}
+    d = difference(by_name["again"], by_name["f0.1"])
+    assert np.all(d.box == 0.0) and np.all(d.energy == 0.0)  # deterministic to the bit
+
+
+def test_difference_shrinks_with_the_step(bed_runs):
+    runs, _ = bed_runs
+    plain = {s: tr for s, tr in runs.items() if s.name != "again"}
+    table, summary = comparison(plain, parting=1e-3, times=[DURATION])
+    err = table.set_index("setting")[f"box_error@{DURATION:g}"]
+    # against the finest (0.05) after 1 ms: a factor 4 in the step at least doubles it
+    # (measured x3.0 from 0.1 to 0.4; the error's order ~1 with a scatter from where each
+    # contact's start falls in a step: 0.4 was below 0.2 for the first 0.7 ms)
+    assert 0 < err["f0.1"] < err["f0.4"] / 2
+    assert err["f0.4"] < 1e-6  # of the release amplitude: resolved far below 1e-4
+    assert summary["horizon"] >= DURATION  # the step still shows in the error at 1 ms
+    assert summary["orders"][f"{DURATION:g}"]["box"]["p_low"] > 0
+
+
+def _synthetic(fraction: float, order: float, t: np.ndarray) -> Trace:
+    """A run whose box leaves the exact motion by 1e-3 f^order t (m) and whose dissipated
+    energy by 1e-4 f^order t (J): a step error of a known order that grows in time."""
+    x = 0.005 * np.cos(20 * t) + 1e-3 * fraction**order * t
+    v = np.gradient(x, t)
+    e = 0.01 * t + 1e-4 * fraction**order * t
+    table = pd.DataFrame({"t": t, "box_x": x, "box_v": v, "e_box_kin": v**2, "e_spring": 200 * x**2, "e_diss_total": e})
+    return Trace(table, {"dt": fraction * 1e-6})
+
+
+@pytest.mark.parametrize("order", [1.0, 2.0])
+def test_comparison_recovers_a_known_order_and_horizon(order):
+    t = np.linspace(0.0, 0.01, 101)
+    runs = {Setting(f"f{f:g}", f, 1.0): _synthetic(f, order, t) for f in (0.0125, 0.05, 0.1, 0.2, 0.4)}
+    table, summary = comparison(runs, parting=1.0, times=[0.001, 0.01])
+    assert summary["finest"] == "f0.0125"
+    for when in ("0.001", "0.01"):
+        for what in ("box", "energy"):
+            # the errors are exactly a (f^p - f0^p) t: the profile fit is exact to its tolerance
+            assert summary["orders"][when][what]["p"] == pytest.approx(order, abs=1e-6)
+    assert summary["horizon"] == pytest.approx(0.01)  # ordered by the step to the end
+    err = table.set_index("setting")["box_error@0.01"]
+    assert err["f0.0125"] == 0.0
+    assert err["f0.4"] == pytest.approx(1e-3 * (0.4**order - 0.0125**order) * 0.01 / 0.005, rel=1e-9)
+    assert table["parting_time"].isna().all()  # never 1 x A0 apart
