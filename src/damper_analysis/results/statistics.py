@@ -15,6 +15,9 @@ it is (`Interval.format`: "+0.57 s, 95 % paired t-CI [+0.37, +0.77], n = 6"). Wh
   `equivalence`, the three-way verdict (equivalent / different / inconclusive);
 - `bootstrap_interval`, resampling seeds (rows) with replacement, for a statistic without a
   closed form (Efron & Tibshirani 1993, ch. 13 percentile interval);
+- `draws_interval`: the central interval of a sample of draws (a posterior's credible
+  interval or a posterior predictive interval; Gelman et al. 2013, BDA3 sec. 2.3), n the
+  number of draws;
 - across a family of tests: `holm` (family-wise error; Holm 1979) and
   `benjamini_hochberg` (false-discovery rate; Benjamini & Hochberg 1995), adjusted p-values;
 - seed counts from a measured spread: `seeds_for_half_width` (a t-interval no wider than
@@ -41,8 +44,17 @@ from scipy import stats
 
 # What every printed interval carries (a results table or README without it is an error;
 # tests/test_intervals_labelled.py): "<level> % <kind>", kind one of KINDS, then "n = ...".
-# "regression t-CI": a linear model's t-interval (results/regression.py, the pooled errors).
-KINDS = ("t-CI", "paired t-CI", "Welch t-CI", "bootstrap CI", "Stein t-CI", "regression t-CI")
+KINDS = (
+    "t-CI",
+    "paired t-CI",
+    "Welch t-CI",
+    "bootstrap CI",
+    "Stein t-CI",
+    "regression t-CI",  # a linear model's t-interval (results/regression.py, the pooled errors)
+    "credible interval",  # of a posterior sample (results/inference.py); n = its draws
+    "predictive interval",  # of a posterior predictive sample; n = its draws
+    "Clopper-Pearson CI",  # of a proportion (e.g. a coverage); n = the trials
+)
 LABEL = re.compile(r"(?P<level>\d+(?:\.\d+)?) % (?P<kind>" + "|".join(re.escape(k) for k in KINDS) + r")")
 
 
@@ -329,6 +341,35 @@ def bootstrap_interval(
     return Interval(
         float(statistic(data)), float(lo), float(hi), level, "bootstrap CI", int(n), float(reps.std(ddof=1))
     )
+
+
+# --- draws of a posterior ----------------------------------------------------------------
+
+
+def draws_interval(
+    draws: Sequence[float] | np.ndarray, level: float = 0.9, kind: str = "credible interval"
+) -> Interval:
+    """The central (equal-tailed) interval of a sample of draws: its (1 - level)/2 and
+    (1 + level)/2 quantiles, the estimate the median (Gelman et al. 2013, BDA3 sec. 2.3).
+    `kind` says what the draws are ("credible interval": of a posterior; "predictive
+    interval": of a posterior predictive); n is the number of draws, not of seeds."""
+    if kind not in ("credible interval", "predictive interval"):
+        raise ValueError(f"draws_interval: kind {kind!r} is not 'credible interval' or 'predictive interval'")
+    if not 0 < level < 1:
+        raise ValueError(f"level {level} must lie in (0, 1)")
+    a = values(draws, "draws_interval")
+    _at_least(a, 2, "draws_interval")
+    lo, mid, hi = np.quantile(a, [(1 - level) / 2, 0.5, (1 + level) / 2])
+    return Interval(float(mid), float(lo), float(hi), level, kind, int(a.size))
+
+
+def proportion_interval(successes: int, trials: int, level: float = 0.95) -> Interval:
+    """The exact (Clopper-Pearson 1934) interval of a proportion, e.g. the coverage of a
+    recovery study's intervals: k of n truths inside."""
+    if not 0 <= successes <= trials or trials < 1:
+        raise ValueError(f"proportion_interval: {successes} of {trials} trials")
+    ci = stats.binomtest(successes, trials).proportion_ci(confidence_level=level, method="exact")
+    return Interval(successes / trials, float(ci.low), float(ci.high), level, "Clopper-Pearson CI", trials)
 
 
 # --- a family of tests ---------------------------------------------------------------------
