@@ -1,0 +1,192 @@
+"""The agreement ensemble's tables (config/ensembles/agreement.yaml), complete or not.
+
+`collect` reads the finished runs of a tree that ran the ensemble (a run is finished when its
+metrics.json exists), recomputes every run's metrics from its trace with this tree's code
+(studies/aggregate.py `study_runs`, as the pipeline's study_metrics rule does), keeps the
+seeds that both engines finished (the comparison is paired by seed) and judges them with
+studies/crosscheck.py `engine_agreement` at the config's margins, as the crosscheck rule
+does. It writes runs.csv (the paired runs), agreement.csv and plan.csv (per case: the seeds
+planned by the seed plan, the runs finished per engine and the pairs judged), so a case
+judged on fewer seeds than its plan says so. `readme` prints the README's tables from them.
+
+    .venv/bin/python docs/results/agreement/tables.py collect TREE docs/results/agreement/ensemble
+    .venv/bin/python docs/results/agreement/tables.py readme docs/results/agreement/ensemble
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+from pathlib import Path
+
+import pandas as pd
+import yaml
+
+CASES = [
+    ("number", "n30"),
+    ("number", "n70"),
+    ("number", "n100"),
+    ("material", "ceramic"),
+    ("material", "lead"),
+    ("material", "resin"),
+    ("material", "steel"),
+    ("size", "d4"),
+    ("size", "d5"),
+    ("size", "d8"),
+]
+MEASURES = [("e_diss_3periods", "energy 3 periods", "mJ", 1000.0), ("decay_time", "decay time", "s", 1.0)]
+OVERLAY = "config/ensembles/agreement.yaml"
+
+
+def _merged(base: dict, over: dict) -> dict:
+    """Snakemake's merge of config files: nested mappings merged, the overlay winning."""
+    out = dict(base)
+    for k, v in over.items():
+        out[k] = _merged(out[k], v) if isinstance(v, dict) and isinstance(out.get(k), dict) else v
+    return out
+
+
+def collect(tree: Path, out: Path) -> None:
+    from damper_analysis.studies import seeds as study_seeds
+    from damper_analysis.studies.aggregate import study_runs
+    from damper_analysis.studies.crosscheck import engine_agreement
+
+    cfg = _merged(*(yaml.safe_load((tree / f).read_text()) for f in ("config/config.yaml", OVERLAY)))
+    plan = study_seeds.SeedPlan.from_config({**cfg["seeds"], "pilot": str(tree / cfg["seeds"]["pilot"])})
+    pilot = pd.read_csv(plan.pilot)
+    seeds = study_seeds.planned_seeds(plan, pilot, CASES)
+    engines = list(cfg["engines"])
+    reference = cfg["crosscheck"]["reference"]
+    cal = cfg.get("calibration", {})
+    parameter = cal.get("parameter") if cal.get("enabled") else None
+    runs, status = [], []
+    for study, case in CASES:
+        done = {
+            e: [
+                s
+                for s in seeds[(study, case)]
+                if (tree / f"results/runs/{study}/{case}/{e}/seed{s}/metrics.json").exists()
+            ]
+            for e in engines
+        }
+        paired = [s for s in seeds[(study, case)] if all(s in done[e] for e in engines)]
+        status.append(
+            {
+                "study": study,
+                "case": case,
+                "planned": len(seeds[(study, case)]),
+                **{f"done_{e}": len(done[e]) for e in engines},
+                "pairs": len(paired),
+                "complete": len(paired) == len(seeds[(study, case)]),
+            }
+        )
+        keys = [(case, e, s) for s in paired for e in engines]
+        if not keys:
+            continue
+        table, _ = study_runs(
+            study,
+            keys,
+            run_dirs=[str(tree / f"results/runs/{study}/{c}/{e}/seed{s}") for c, e, s in keys],
+            scene_files=[str(tree / f"results/scenes/{study}/{c}/seed{s}.yaml") for c, e, s in keys],
+            threshold=cfg["metrics"]["threshold"],
+            parameter=parameter,
+            measure=cfg["metrics"].get("measure"),
+        )
+        runs.append(table)
+    out.mkdir(parents=True, exist_ok=True)
+    all_runs = pd.concat(runs, ignore_index=True)
+    all_runs.to_csv(out / "runs.csv", index=False)
+    margins = {m: v["relative"] for m, v in cfg["crosscheck"]["margins"].items()}
+    engine_agreement(all_runs, reference, margins, known=cfg["crosscheck"].get("known_differences", {})).to_csv(
+        out / "agreement.csv", index=False
+    )
+    pd.DataFrame(status).to_csv(out / "plan.csv", index=False)
+
+
+def table(agreement: pd.DataFrame, runs: pd.DataFrame, plan: pd.DataFrame, engines: list[str]) -> str:
+    """One row per case and measure: the reference's mean, each engine's difference as its
+    interval (its kind and n in the cell) and its verdict, and the pairs judged of those planned."""
+    head = ["case", "measure", "reference mean (sd), n"]
+    for e in engines:
+        head += [f"{e} - reference (90 % interval, kind and n)", "verdict (seeds to settle)"]
+    head.append("seed pairs judged / planned")
+    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for study, case in CASES:
+        p = plan[(plan["study"] == study) & (plan["case"] == case)].iloc[0]
+        for measure, label, unit, scale in MEASURES:
+            ref = runs[(runs["study"] == study) & (runs["case"] == case) & (runs["engine"] == "reference")][measure]
+            cells = [f"{study} {case}", label]
+            cells.append(
+                f"{scale * ref.mean():.3f} {unit} (sd {scale * ref.std():.3f}), n = {len(ref)}"
+                if len(ref)
+                else "no pair finished"
+            )
+            for e in engines:
+                sel = agreement[
+                    (agreement["study"] == study)
+                    & (agreement["case"] == case)
+                    & (agreement["engine"] == e)
+                    & (agreement["measure"] == measure)
+                ]
+                if sel.empty:
+                    cells += ["", "not judged"]
+                    continue
+                r = sel.iloc[0]
+                cells.append(str(r["interval"]) if isinstance(r["interval"], str) else str(r["note"]))
+                v = str(r["verdict"])
+                if v == "inconclusive" and math.isfinite(r["seeds_to_settle"]):
+                    v = f"inconclusive ({int(r['seeds_to_settle'])})"
+                if not p["complete"]:
+                    # a look before the plan's last seed is not the planned test (its error
+                    # rate is not the test's): said as what it is, never counted as a verdict
+                    v = f"interim, {p['pairs']} of {p['planned']} pairs: {v}"
+                cells.append(f"**{v}**" if p["complete"] and r["verdict"] in ("agrees", "differs") else v)
+            short = "" if p["complete"] else " (partial)"
+            cells.append(f"{p['pairs']} / {p['planned']}{short}")
+            lines.append("| " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
+def counts(agreement: pd.DataFrame, plan: pd.DataFrame) -> str:
+    """Verdicts per engine and measure over the cases that ran their whole plan; the others
+    listed with their pairs done of planned (not verdicts)."""
+    complete = {(r.study, r.case) for r in plan.itertuples() if r.complete}
+    short = [f"{r.case} {r.pairs}/{r.planned}" for r in plan.itertuples() if not r.complete]
+    lines = [
+        "| engine | measure | cases on their whole plan | agrees | differs | inconclusive | not yet judged (pairs done / planned) |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for (engine, measure), g in agreement.groupby(["engine", "measure"], sort=False):
+        g = g[[(s, c) in complete for s, c in zip(g["study"], g["case"])]]
+        v = g["verdict"].value_counts()
+        lines.append(
+            f"| {engine} | {measure} | {len(g)} of {len(CASES)} | {v.get('agrees', 0)} | {v.get('differs', 0)} "
+            f"| {v.get('inconclusive', 0)} | {', '.join(short) or 'none'} |"
+        )
+    return "\n".join(lines)
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    sub = ap.add_subparsers(dest="command", required=True)
+    c = sub.add_parser("collect", help="runs.csv, agreement.csv and plan.csv from a tree's finished runs")
+    c.add_argument("tree", type=Path)
+    c.add_argument("out", type=Path)
+    r = sub.add_parser("readme", help="the README's tables from a collect's output")
+    r.add_argument("dir", type=Path)
+    r.add_argument("--engines", nargs="+", default=["liggghts", "yade"])
+    args = ap.parse_args()
+    if args.command == "collect":
+        collect(args.tree, args.out)
+        print(pd.read_csv(args.out / "plan.csv").to_string())
+        return
+    agreement, runs = pd.read_csv(args.dir / "agreement.csv"), pd.read_csv(args.dir / "runs.csv")
+    plan = pd.read_csv(args.dir / "plan.csv")
+    engines = [e for e in args.engines if e in set(agreement["engine"])]
+    print(table(agreement, runs, plan, engines))
+    print()
+    print(counts(agreement, plan))
+
+
+if __name__ == "__main__":
+    main()
