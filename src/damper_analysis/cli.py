@@ -26,6 +26,7 @@ from damper_analysis import __version__
 if TYPE_CHECKING:
     from damper_analysis.engines.base import Option
     from damper_analysis.model.scene import Scene
+    from damper_analysis.results.metrics import Metrics
     from damper_analysis.results.trace import Trace
 
 # Exit codes (documented in the README).
@@ -356,32 +357,28 @@ def _run_seeds(args: argparse.Namespace) -> int:
     return OK
 
 
-METRIC_KEYS = [
-    "engine",
-    "scene",
-    "decay_time",
-    "threshold",
-    "initial_amplitude",
-    "period",
-    "energy_initial",
-    "e_diss_total",
-    "balance_residual_max",
-    "max_overlap_ratio",
-    "wall_seconds",
-    "steps",
-    "dt",
-]
+def _with_unit(value: object, name: str) -> str:
+    """A metric's value and, for a finite number, its unit (results/metrics.py Metrics)."""
+    from damper_analysis.results.metrics import unit
+
+    u = unit(name)
+    number = isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
+    return _fmt(value) + (f" {u}" if number and u not in ("", "1") else "")
 
 
-def _print_metrics(m: dict) -> None:
-    for k in METRIC_KEYS:
-        if k in m:
-            print(f"  {k:22s} {_fmt(m[k])}")
+def _print_metrics(m: Metrics) -> None:
+    """The record's brief metrics (Quantity.brief), each with its unit, then the
+    dissipation by mechanism and what a driven run adds."""
+    from damper_analysis.results.metrics import QUANTITIES
+
+    for k, q in QUANTITIES.items():
+        if q.brief and k in m:
+            print(f"  {k:22s} {_with_unit(m.get(k), k)}")
     for k, v in m.get("dissipation", {}).items():
-        print(f"  dissipated {k:11s} {_fmt(v)}")
+        print(f"  dissipated {k:11s} {_with_unit(v, 'dissipation')}")
     for k in ("energy_per_cycle", "loss_factor"):
         if k in m:
-            print(f"  {k:22s} {_fmt(m[k])}  (from the dissipation tallies)")
+            print(f"  {k:22s} {_with_unit(m.get(k), k)}  (from the dissipation tallies)")
     for k, v in (m.get("forced") or {}).items():  # harmonic drive: the fill's F_p fit (results.forced)
         print(f"  forced {k:15s} {_fmt(v)}")
 
@@ -409,10 +406,11 @@ def cmd_metrics(args: argparse.Namespace) -> int:
     return OK
 
 
+# the metrics of a run and of a rig trace side by side (names of results/metrics.py Metrics)
 MEASURED_KEYS = ("decay_time", "crossing_time", "fit_decay_time", "period", "initial_amplitude")
 
 
-def _measured_beside(args: argparse.Namespace, trace: Trace, m: dict) -> int:
+def _measured_beside(args: argparse.Namespace, trace: Trace, m: Metrics) -> int:
     """--measured FILE: the same metrics of a rig trace, beside the run's; --plot PNG
     overlays both on the run's decay plot."""
     from damper_analysis.results.measured import MeasuredError, read_measured
@@ -423,14 +421,13 @@ def _measured_beside(args: argparse.Namespace, trace: Trace, m: dict) -> int:
     except MeasuredError as err:
         raise UsageError(str(err)) from None
     mm = compute_metrics(measured.trace(), args.threshold, measure=m.get("decay_measure"))
-    mm["quantity"] = measured.quantity
     if args.plot:
         from damper_analysis.studies.plots import measured_plot
 
         measured_plot(trace.table, measured.trace().table, f"{args.run} vs {args.measured}", args.plot)
         _say(f"plot: {args.plot}")
     if args.json:
-        _print_json({"run": m, "measured": mm})
+        _print_json({"run": m, "measured": {**mm, "quantity": measured.quantity}})
         return OK
     print(f"{'':20s} {'run':>12s} {'measured':>12s}")
     for key in MEASURED_KEYS:
@@ -439,7 +436,7 @@ def _measured_beside(args: argparse.Namespace, trace: Trace, m: dict) -> int:
     return OK
 
 
-def _finished_metrics(run: str) -> dict:
+def _finished_metrics(run: str) -> Metrics:
     """The metrics of a finished run whose trace, sidecar and metrics agree."""
     from damper_analysis.results.metrics import read_metrics
     from damper_analysis.results.trace import TraceError, read_trace

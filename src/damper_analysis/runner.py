@@ -13,11 +13,11 @@ from damper_analysis.engines import get_engine
 from damper_analysis.engines.base import EngineError, Progress
 from damper_analysis.model.scene import Scene, SceneError, load_scene
 from damper_analysis.results.envelope import locked_bed_references
-from damper_analysis.results.metrics import compute_metrics, write_metrics
+from damper_analysis.results.metrics import Metrics, compute_metrics, write_metrics
 from damper_analysis.results.trace import Trace
 
 
-def case_metrics(scene: Scene, trace: Trace, threshold: float | None = None, measure: str | None = None) -> dict:
+def case_metrics(scene: Scene, trace: Trace, threshold: float | None = None, measure: str | None = None) -> Metrics:
     """Metrics of a trace with what the scene knows about forcing, fill mass and the
     locked-bed references of the envelope's regimes."""
     ex = scene.container.excitation
@@ -43,7 +43,7 @@ def run_scene(
     threshold: float | None = None,
     measure: str | None = None,
     **options: Any,
-) -> tuple[Trace, dict]:
+) -> tuple[Trace, Metrics]:
     """Run a validated scene on an engine (the run directory records it as run_scene.yaml),
     then write its metrics.json; returns the trace and the metrics."""
     trace = get_engine(engine).run(scene, Path(outdir), progress=progress, **options)

@@ -27,7 +27,9 @@ from __future__ import annotations
 
 import json
 import math
+from dataclasses import dataclass
 from pathlib import Path
+from typing import Annotated, Any, TypedDict, cast, get_type_hints
 
 import numpy as np
 import pandas as pd
@@ -40,6 +42,105 @@ from damper_analysis.results.trace import MECHANISMS, Trace
 
 METRICS_FILE = "metrics.json"
 CONFIG = config_path("metrics.yaml")
+
+
+# --- the record: every metric once, with its unit -----------------------------------------
+
+
+@dataclass(frozen=True)
+class Quantity:
+    """What one metrics.json key holds: its unit (SI; "1" a ratio, "" not a number), its
+    meaning, its group, and whether the command line shows it (`brief`).
+
+    Groups: about (what ran), run (the run's scalars, a row of every runs table), decay
+    (the free decay's envelope measures, results/envelope.py), flags (the envelope's
+    qualifiers), reference (the locked-bed references), structured (nested records),
+    series (per half cycle), input (work put in), forced (harmonic drive), driven
+    (force-driven box)."""
+
+    unit: str
+    doc: str
+    group: str
+    brief: bool = False
+
+
+class Metrics(TypedDict, total=False):
+    """metrics.json of one run (compute_metrics): every key, its type, unit and meaning,
+    declared once. A group a run has no part in is absent (a driven box has no decay)."""
+
+    engine: Annotated[str | None, Quantity("", "the engine that wrote the trace", "about", brief=True)]
+    scene: Annotated[str | None, Quantity("", "the scene's name", "about", brief=True)]
+    scene_hash: Annotated[str | None, Quantity("", "the scene's digest", "about")]
+    decay_measure: Annotated[str, Quantity("", "which decay measure decay_time is (DECAY_MEASURES)", "about")]
+    decay_time: Annotated[float, Quantity("s", "the headline decay measure (decay_measure)", "run", brief=True)]
+    threshold: Annotated[float, Quantity("1", "decay threshold, a fraction of the initial amplitude", "run", True)]
+    initial_amplitude: Annotated[float, Quantity("m", "|box_x| at the release", "run", brief=True)]
+    period: Annotated[float, Quantity("s", "mean period from the zero crossings of box_x", "run", brief=True)]
+    duration: Annotated[float, Quantity("s", "the trace's last time", "run")]
+    energy_initial: Annotated[float, Quantity("J", "stored energy at the release", "run", brief=True)]
+    energy_final: Annotated[float, Quantity("J", "stored energy at the end", "run")]
+    e_diss_total: Annotated[float, Quantity("J", "all dissipation by the end", "run", brief=True)]
+    e_diss_3periods: Annotated[float, Quantity("J", "all dissipation after 3 periods", "run")]
+    balance_residual_max: Annotated[
+        float, Quantity("1", "max |E_mech + E_diss - W_in - E_mech(0)| over E(0) + W_in", "run", brief=True)
+    ]
+    max_overlap_ratio: Annotated[float, Quantity("1", "largest overlap over the radius", "run", brief=True)]
+    wall_seconds: Annotated[float, Quantity("s", "wall-clock of the engine run", "run", brief=True)]
+    steps: Annotated[int, Quantity("1", "time steps from the release", "run", brief=True)]
+    dt: Annotated[float, Quantity("s", "the time step", "run", brief=True)]
+    crossing_time: Annotated[float, Quantity("s", "the peak envelope's threshold crossing", "decay")]
+    fit_decay_time: Annotated[float, Quantity("s", "the two-regime fit's time to the threshold", "decay")]
+    knee_time: Annotated[float, Quantity("s", "end of the fill-dominated phase (dissipation knee)", "decay")]
+    knee_amplitude: Annotated[float, Quantity("m", "the envelope's amplitude at knee_time", "decay")]
+    fit_knee_time: Annotated[float, Quantity("s", "the envelope model's own knee", "decay")]
+    fit_knee_amplitude: Annotated[float, Quantity("m", "the envelope model's amplitude at its knee", "decay")]
+    active_duration: Annotated[float, Quantity("s", "the fit's active phase", "decay")]
+    friction_rate: Annotated[float, Quantity("m/s", "the fit's linear (friction) decay rate r", "decay")]
+    active_rate: Annotated[float, Quantity("1/s", "the fit's active-phase rate lambda_a", "decay")]
+    tail_rate: Annotated[float, Quantity("1/s", "the fit's tail rate lambda_t", "decay")]
+    active_fraction: Annotated[float, Quantity("1", "knee_time / fit_decay_time", "decay")]
+    knee_reference_amplitude: Annotated[float, Quantity("m", "mu g / omega^2 of the locked bed", "reference")]
+    tail_rate_damper: Annotated[float, Quantity("1/s", "C / (2 (M + m)): the damper's tail alone", "reference")]
+    dominant_regime: Annotated[str | None, Quantity("", "'active' if active_fraction > 0.5 else 'tail'", "flags")]
+    fit_decay_extrapolated: Annotated[bool, Quantity("", "fit_decay_time beyond the last fitted peak", "flags")]
+    fit_window_censored: Annotated[bool, Quantity("", "the run ended before the fit's window", "flags")]
+    knee_identified: Annotated[bool, Quantity("", "whether the dissipation knee was found", "flags")]
+    knee_note: Annotated[str | None, Quantity("", "why the knee was not identified", "flags")]
+    envelope_fit: Annotated[dict, Quantity("", "the whole envelope fit (results/envelope.py)", "structured")]
+    sensitivity: Annotated[dict, Quantity("s", "crossing and fit times at the sensitivity thresholds", "structured")]
+    dissipation: Annotated[dict, Quantity("J", "dissipation by mechanism by the end", "structured")]
+    amplitude: Annotated[list, Quantity("m", "mean amplitude of each pair of half-cycle peaks", "series")]
+    log_decrement: Annotated[list, Quantity("1", "log decrement per cycle, 2 ln(A_i / A_i+1)", "series")]
+    damping_ratio: Annotated[list, Quantity("1", "equivalent viscous damping ratio per cycle", "series")]
+    work_input: Annotated[float, Quantity("J", "work put in by the end", "input")]
+    energy_per_cycle: Annotated[float, Quantity("J", "dissipation per cycle, last whole cycles", "forced")]
+    loss_factor: Annotated[float, Quantity("1", "energy_per_cycle / (2 pi E_ref)", "forced")]
+    forced: Annotated[dict | None, Quantity("", "m_eff, c_eff fit of f_particles (results/forced.py)", "forced")]
+    steady: Annotated[dict | None, Quantity("", "steady amplitude and phase (results/forced.py)", "driven")]
+
+
+QUANTITIES: dict[str, Quantity] = {
+    name: hint.__metadata__[0] for name, hint in get_type_hints(Metrics, include_extras=True).items()
+}
+
+
+def names(*groups: str) -> list[str]:
+    """The metrics of these groups, in the record's order."""
+    return [name for name, q in QUANTITIES.items() if q.group in groups]
+
+
+def as_metrics(values: dict[str, Any]) -> Metrics:
+    """The computed values as the record; a key the record does not declare is a defect
+    (a metric is added to `Metrics`, with its unit, before anything computes it)."""
+    unknown = sorted(set(values) - set(QUANTITIES))
+    if unknown:
+        raise KeyError(f"metrics {unknown} are not declared in results/metrics.py Metrics")
+    return cast(Metrics, values)
+
+
+def unit(name: str) -> str:
+    """The unit of a metric (Quantity.unit); KeyError for a name the record does not have."""
+    return QUANTITIES[name].unit
 
 
 # The decay measures `decay_time` can be (metrics.yaml `decay_measure`): the key each reads.
@@ -107,7 +208,7 @@ def compute_metrics(
     measure: str | None = None,
     references: dict | None = None,
     driving: dict | None = None,
-) -> dict:
+) -> Metrics:
     """All metrics of one trace, as plain JSON-able values. `decay_time` is the headline
     decay measure named by `measure` (DECAY_MEASURES; default metrics.yaml), the others
     stay beside it under their own keys. `references` (from the scene: the knee amplitude
@@ -138,7 +239,7 @@ def compute_metrics(
         if forcing is None and driving is None
         else {}
     )
-    out = {
+    out: dict[str, Any] = {
         "engine": trace.meta.get("engine"),
         "scene": trace.meta.get("scene"),
         "scene_hash": trace.meta.get("scene_hash"),
@@ -177,7 +278,7 @@ def compute_metrics(
         f = driving["frequency"]
         steady = steady_response(t, x, f, steady_skip(float(t[-1]), f))
         out["steady"] = steady.as_dict() if steady is not None else None
-    return out
+    return as_metrics(out)
 
 
 def _value_at(t: np.ndarray, y: np.ndarray, when: float) -> float:
@@ -201,7 +302,7 @@ def _forced(t: np.ndarray, tab: pd.DataFrame, forcing: dict, fill_mass: float | 
     return out
 
 
-def write_metrics(outdir: Path, metrics: dict) -> Path:
+def write_metrics(outdir: Path, metrics: Metrics) -> Path:
     path = Path(outdir) / METRICS_FILE
     tmp = path.with_suffix(".part")
     tmp.write_text(json.dumps(metrics, indent=2, sort_keys=True, allow_nan=True))
@@ -209,7 +310,7 @@ def write_metrics(outdir: Path, metrics: dict) -> Path:
     return path
 
 
-def read_metrics(outdir: Path) -> dict:
+def read_metrics(outdir: Path) -> Metrics:
     """The metrics a run wrote; TraceError naming the file if absent or unreadable."""
     from damper_analysis.results.trace import TraceError
 
@@ -222,4 +323,4 @@ def read_metrics(outdir: Path) -> dict:
         raise TraceError(f"{path}: not readable JSON ({err})") from None
     if not isinstance(data, dict):
         raise TraceError(f"{path}: not a metrics file (a JSON object is expected)")
-    return data
+    return cast(Metrics, data)

@@ -21,31 +21,19 @@ import numpy as np
 import pandas as pd
 
 from damper_analysis.model.scene import Scene, load_scene
+from damper_analysis.results.metrics import Metrics, names
 from damper_analysis.studies.tables import dotted_get
 
 MECHANISM_KEYS = ["damper", "normal", "tangential", "friction", "rolling", "pp", "pw"]
-# The envelope's measures (results/envelope.py) kept per run beside the headline decay_time.
-ENVELOPE_KEYS = [
-    "crossing_time",
-    "fit_decay_time",
-    "knee_time",
-    "knee_amplitude",
-    "fit_knee_time",
-    "fit_knee_amplitude",
-    "active_duration",
-    "friction_rate",
-    "active_rate",
-    "tail_rate",
-    "active_fraction",
-    "knee_reference_amplitude",
-    "tail_rate_damper",
-]
+# The envelope's measures (results/envelope.py) kept per run beside the headline decay_time,
+# and the locked-bed references: the record's groups (results/metrics.py Metrics).
+ENVELOPE_KEYS = names("decay", "reference")
 # Measures whose spread over seeds is tabulated per case (mean, std).
 SPREAD_KEYS = ["crossing_time", "fit_decay_time", "knee_time", "knee_amplitude", "tail_rate", "e_diss_3periods"]
 FRACTIONS = ["collision", "friction", "damper", "contact", "pp", "pw"]
 
 
-def dissipation_fractions(metrics: dict) -> dict:
+def dissipation_fractions(metrics: Metrics) -> dict:
     """Fractions of the total dissipation by group (NaN where not reported). `contact` is
     everything but the damper (known even when an engine does not split it); pp and pw are
     fractions of the contact dissipation."""
@@ -68,7 +56,7 @@ def dissipation_fractions(metrics: dict) -> dict:
     }
 
 
-def cost(metrics: dict, meta: dict) -> dict:
+def cost(metrics: Metrics, meta: dict) -> dict:
     """Wall-clock of a run (startup and compilation included) and the engine's cost per
     time step: the engine's own figure if its sidecar gives one (`us_per_step`, also under
     `solver_info`), else wall-clock over all steps (settling included)."""
@@ -83,36 +71,17 @@ def cost(metrics: dict, meta: dict) -> dict:
 
 
 def run_row(
-    metrics: dict, scene: Scene | None = None, *, parameter: str | None = None, meta: dict | None = None, **keys: Any
+    metrics: Metrics, scene: Scene | None = None, *, parameter: str | None = None, meta: dict | None = None, **keys: Any
 ) -> dict:
     """One run as a flat row: the identifying keys, scalar metrics, dissipation by
     mechanism (J) and by group (fractions), cost, and the scene's fill."""
     row = dict(keys)
-    for k in (
-        "decay_time",
-        "threshold",
-        "initial_amplitude",
-        "period",
-        "duration",
-        "energy_initial",
-        "energy_final",
-        "e_diss_total",
-        "e_diss_3periods",
-        "balance_residual_max",
-        "max_overlap_ratio",
-        "wall_seconds",
-        "steps",
-        "dt",
-        *ENVELOPE_KEYS,
-    ):
-        v = metrics.get(k)
+    values: dict[str, Any] = dict(metrics)
+    for k in (*names("run"), *ENVELOPE_KEYS):  # the record's numbers, NaN where absent
+        v = values.get(k)
         row[k] = math.nan if v is None else v
-    row["decay_measure"] = metrics.get("decay_measure")
-    row["dominant_regime"] = metrics.get("dominant_regime")
-    row["fit_decay_extrapolated"] = metrics.get("fit_decay_extrapolated")
-    row["fit_window_censored"] = metrics.get("fit_window_censored")
-    row["knee_identified"] = metrics.get("knee_identified")
-    row["knee_note"] = metrics.get("knee_note")
+    for k in ("decay_measure", *names("flags")):
+        row[k] = values.get(k)
     sens = metrics.get("sensitivity") or {}
     for i, q in enumerate(sens.get("thresholds", [])):
         for key in ("crossing_time", "fit_decay_time"):

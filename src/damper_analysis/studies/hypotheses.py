@@ -41,10 +41,11 @@ import pandas as pd
 import yaml
 
 from damper_analysis.model.scene import SceneError, required
+from damper_analysis.results.metrics import DECAY_MEASURES
 from damper_analysis.studies.crosscheck import kendall_tau
 from damper_analysis.studies.tables import Case, Study, StudyError, case_scene, compose, study_table
 
-MEASURES = {"crossing": "crossing_time", "fit": "fit_decay_time", "knee": "knee_time"}
+MEASURES = DECAY_MEASURES  # decay measure -> its metric (results/metrics.py)
 TEST_KINDS = ("order", "faster", "any_faster", "calibrated")
 
 
