@@ -422,7 +422,7 @@ def _measured_beside(args: argparse.Namespace, trace: Trace, m: Metrics) -> int:
         raise UsageError(str(err)) from None
     mm = compute_metrics(measured.trace(), args.threshold, measure=m.get("decay_measure"))
     if args.plot:
-        from damper_analysis.studies.plots import measured_plot
+        from damper_analysis.studies.figures.measured import measured_plot
 
         measured_plot(trace.table, measured.trace().table, f"{args.run} vs {args.measured}", args.plot)
         _say(f"plot: {args.plot}")

@@ -88,7 +88,7 @@ class BatchRun:
     scene: Scene
     outdir: Path
     trace: Trace | None = None
-    metrics: dict | None = None
+    metrics: Metrics | None = None
     error: Exception | None = None
 
 

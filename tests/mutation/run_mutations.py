@@ -377,7 +377,7 @@ ANALYSIS_MUTATIONS = [
         "hypotheses: any_faster supported only when every sweep point is faster (all for any)",
         [
             (
-                "src/damper_analysis/studies/hypotheses.py",
+                "src/damper_analysis/studies/hypotheses/verdicts.py",
                 '    if "supported" in states:\n        return "supported", f"best {best.text()}"',
                 '    if all(v == "supported" for v in states):\n        return "supported", f"best {best.text()}"',
             )
@@ -390,7 +390,7 @@ ANALYSIS_MUTATIONS = [
         "hypotheses: a set's overall verdict supported when any test is (any for all)",
         [
             (
-                "src/damper_analysis/studies/hypotheses.py",
+                "src/damper_analysis/studies/hypotheses/verdicts.py",
                 'return "supported" if states and all(v == "supported" for v in states) else "not resolved"',
                 'return "supported" if states and any(v == "supported" for v in states) else "not resolved"',
             )
@@ -403,7 +403,7 @@ ANALYSIS_MUTATIONS = [
         "hypotheses: rms_log with the paper's ratio upside down (a swapped pair)",
         [
             (
-                "src/damper_analysis/studies/hypotheses.py",
+                "src/damper_analysis/studies/hypotheses/scores.py",
                 "math.log(means[c] / means[fit]) - math.log(paper[c] / paper[fit])",
                 "math.log(means[c] / means[fit]) - math.log(paper[fit] / paper[c])",
             )
@@ -416,7 +416,7 @@ ANALYSIS_MUTATIONS = [
         "hypotheses: the fit made the headline when any study (not every one) has half the spread",
         [
             (
-                "src/damper_analysis/studies/hypotheses.py",
+                "src/damper_analysis/studies/hypotheses/scores.py",
                 "ok = ok and fit <= 0.5 * cross",
                 "ok = ok or fit <= 0.5 * cross",
             )

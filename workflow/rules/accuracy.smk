@@ -1,4 +1,4 @@
-# The accuracy-versus-cost study (target `accuracy`; issue 6): the cases of
+# The accuracy-versus-cost study (target `accuracy`; docs/results/accuracy/): the cases of
 # config/studies/accuracy.yaml run through the same resolve_scene / run_case /
 # study_metrics rules as the paper's studies, on accuracy.engines and accuracy.seeds.
 # Here each setting's errors against the engine's converged setting, the seed noise, the

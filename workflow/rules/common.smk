@@ -2,6 +2,7 @@
 # cross-checks of damper_analysis.studies.pipeline), the expansion of study x case x engine
 # x seed, and the input/params functions the rules use. No rules here; cluster resources
 # are in resources.smk.
+import dataclasses
 import os
 import warnings
 from pathlib import Path
@@ -11,7 +12,7 @@ from snakemake.utils import validate
 
 import pandas as pd
 
-from damper_analysis.studies import oblique, pipeline
+from damper_analysis.studies import oblique, pipeline, plan
 from damper_analysis.studies import seeds as study_seeds
 from damper_analysis.studies import tables as study_tables
 from damper_analysis.engines import get_engine
@@ -97,17 +98,15 @@ CAL = config["calibration"]
 VER = config["verification"]
 OVERRIDES = config.get("overrides") or {}
 REFERENCE = config["crosscheck"]["reference"]
-# Verification cases: e.g. `e0.7` is the single drop with restitution 0.7.
-VCASES = {f"e{e:g}": float(e) for e in VER.get("restitution", [])} if VER["enabled"] else {}
-# Oblique impacts (studies/oblique.py): e.g. `a70f0.3` at 70 degrees with mu 0.3 on the wall,
-# `a70f0` the same impact without friction (its normal rebound); `s70f0.3` on a sphere.
+# Verification cases (studies/plan.py): `e0.7` the single drop with restitution 0.7; the
+# oblique impacts `a70f0.3` (70 degrees, mu 0.3, on the wall), `a70f0` (without friction),
+# `s70f0.3` (on a sphere).
+VCASES = plan.restitution_cases(VER.get("restitution", [])) if VER["enabled"] else {}
 OBL = VER.get("oblique") if VER["enabled"] else None
-OCASES = {}
-for target in (OBL or {}).get("targets", []):
-    speed = float(OBL["pair_speed"] if target == "sphere" else OBL["speed"])
-    for angle in OBL["angles"]:
-        impact = oblique.Impact(float(angle), float(OBL["friction"]), speed, target)
-        OCASES.update({impact.name: impact, impact.frictionless.name: impact.frictionless})
+OCASES = plan.oblique_cases(OBL)
+# The seeds x engines of the paper's studies and of the accuracy study (its own block)
+MATRIX = plan.Matrix(tuple(ENGINES), tuple(SEEDS), dict(config.get("engine_seeds") or {}))
+ACC_MATRIX = plan.Matrix.of(ACC_ENGINES, ACC) if ACC.get("seeds") else None
 
 
 def oblique_overrides(vcase):
@@ -117,22 +116,10 @@ def oblique_overrides(vcase):
     return oblique.case_overrides(OCASES[vcase], float(OBL["restitution"]), group.diameter / 2)
 
 
-def validate_every_case():
-    """Resolve and validate every case the config can run, on every engine it runs on
-    with that engine's options, now: a typo in any case (or a bad engine option) fails
-    the planning (`snakemake -n` too), not a job hours later. The seed does not change
-    what is checked (validation.validate); a calibrated study is checked with the top of
+def case_checks():
+    """Every case the config can run, on the engines it runs on (plan.check_cases): the
+    seed does not change what is checked; a calibrated study is checked with the top of
     the calibration bracket in place of the fitted value."""
-    from damper_analysis.studies.validation import validate as validate_scene
-
-    def check(label, base, overrides, engines):
-        try:
-            scene = study_tables.case_scene(base, overrides)
-            for engine in engines:
-                validate_scene(scene, engine, (config.get("engine_options") or {}).get(engine) or {})
-        except ValueError as err:  # SceneError, OptionError, StudyError
-            raise ValueError(f"{label}: {err}") from None
-
     for sname, study in RUN_STUDIES.items():
         extra = {} if sname in ACC_STUDIES else OVERRIDES
         fitted = {CAL["parameter"]: CAL["bracket"][1]} if calibrated(sname) else None
@@ -142,12 +129,10 @@ def validate_every_case():
         for cname, case in study.cases.items():
             seed = seeds_of(engines[0], sname, cname)[0]
             overrides = study_tables.case_overrides(case, seed, extra, fitted)
-            check(f"study {sname!r}, case {cname!r}", study.base, overrides, engines)
-    for vcase, e in VCASES.items():
-        overrides = {"contact.restitution": {"particle_particle": e, "particle_wall": e}}
-        check(f"verification case {vcase}", locate(VER["scene"]), overrides, ENGINES)
-    for vcase in OCASES:
-        check(f"verification case {vcase}", locate(VER["scene"]), oblique_overrides(vcase), ENGINES)
+            yield plan.CaseCheck(f"study {sname!r}, case {cname!r}", study.base, overrides, tuple(engines))
+    for vcase in [*VCASES, *OCASES]:
+        label = f"verification case {vcase}"
+        yield plan.CaseCheck(label, locate(VER["scene"]), verification_overrides(vcase), tuple(ENGINES))
 
 
 wildcard_constraints:
@@ -163,25 +148,28 @@ RUN = "results/runs/{study}/{case}/{engine}/seed{seed}"
 SCENE = "results/scenes/{study}/{case}/seed{seed}.yaml"
 
 
+def matrix_of(study):
+    """The seeds x engines a study runs on (plan.Matrix; a case's own seeds under a seed plan)."""
+    if study in ACC_STUDIES:
+        return ACC_MATRIX
+    if SEED_PLAN is None or study not in STUDIES:
+        return MATRIX
+    return dataclasses.replace(MATRIX, case_seeds={c: tuple(SEED_PLAN[(study, c)]) for c in STUDIES[study].cases})
+
+
 def seeds_of(engine, study=None, case=None):
     """The seeds an engine runs in a study (a case's own under a seed plan): all, or the
     first `engine_seeds[engine]`."""
-    block = ACC if study in ACC_STUDIES else config
-    if block is config and SEED_PLAN is not None:
-        seeds = SEED_PLAN[(study, case)] if case is not None else SEEDS
-    else:
-        seeds = [int(s) for s in block["seeds"]]
-    n = (block.get("engine_seeds") or {}).get(engine)
-    return seeds[:n] if n else seeds
+    return list(matrix_of(study).seeds_of(engine, case))
 
 
 def engines_of(study):
-    return ACC_ENGINES if study in ACC_STUDIES else ENGINES
+    return list(matrix_of(study).engines) if matrix_of(study) else []
 
 
 def run_keys(study):
     """(case, engine, seed) of every run of a study."""
-    return [(c, e, seed) for c in RUN_STUDIES[study].cases for e in engines_of(study) for seed in seeds_of(e, study, c)]
+    return matrix_of(study).runs(RUN_STUDIES[study].cases)
 
 
 def runs_of(study, output):
@@ -199,9 +187,6 @@ def scenes_of(study):
 
 def calibrated(study):
     return CAL["enabled"] and study in STUDIES and STUDIES[study].fit is not None
-
-
-validate_every_case()
 
 
 def calibration_files():
@@ -285,11 +270,11 @@ def mpi_launcher(wildcards):
     return "mpirun" if mpi_tasks(wildcards) > 1 else ""
 
 
-def verification_overrides(wildcards):
-    if wildcards.vcase in OCASES:
-        return oblique_overrides(wildcards.vcase)
-    e = VCASES[wildcards.vcase]
-    return {"contact.restitution": {"particle_particle": e, "particle_wall": e}}
+def verification_overrides(vcase):
+    """The single-drop scene's overrides of a verification case (a drop or an oblique impact)."""
+    if vcase in OCASES:
+        return oblique_overrides(vcase)
+    return plan.restitution_overrides(VCASES[vcase])
 
 
 def study_info():
@@ -320,7 +305,7 @@ def final_outputs():
     if SEED_PLAN is not None:
         out.append(rules.seed_plan.output[0])
     out += expand(rules.plot_decay.output[0], study=STUDIES)
-    out += expand(rules.plot_damping.output[0], study=STUDIES)  # issue 15
+    out += expand(rules.plot_damping.output[0], study=STUDIES)  # docs/results/forced/
     out += expand(rules.plot_energy_budget.output[0], study=STUDIES)
     out += [*rules.threshold_table.output]
     if CAL["enabled"] and calibration_files():
@@ -332,3 +317,8 @@ def final_outputs():
     if ACC.get("enabled"):
         out += [*rules.accuracy_table.output]
     return out
+
+
+# Every case checked now, before any job starts (plan.check_cases), once every input
+# function it needs is defined
+plan.check_cases(case_checks(), config.get("engine_options") or {})

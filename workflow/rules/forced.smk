@@ -1,9 +1,10 @@
 # The forced-response study of config/studies/forced.yaml (target `forced`, not part of
 # `rule all`): snakemake --profile profiles/default forced
 # Every case (a frequency and a Gamma = A omega^2 / g) runs on every engine of the study
-# that the pipeline runs (config `engines`), on its seeds, into
-# results/forced/{case}/{engine}/seed{seed}/ (run_scene.yaml, inputs, raw output and log,
-# trace + metrics) through damper_analysis.runner; the metrics' `forced` fit of each run
+# that the pipeline runs (config `engines`), on its seeds: its scene resolved once per seed
+# (resolve_forced_case: results/forced/scenes/{case}/seed{seed}.yaml), run by the one run
+# rule (run.smk) into results/forced/{case}/{engine}/seed{seed}/ (run_scene.yaml, inputs,
+# raw output and log, trace + metrics); the metrics' `forced` fit of each run
 # becomes results/forced/runs.csv, their seed mean and spread results/summary/forced.csv,
 # and the figures of c_eff, m_eff / m_fill and the loss factor versus Gamma
 # results/report/forced_response.png. The study's resonance sweep (a force-driven box,
@@ -20,7 +21,23 @@ FORCED_RES_RUNS = FORCED_STUDY.resonance_runs(ENGINES) if FORCED_STUDY else []
 FORCED_RUN = "results/forced/{case}/{engine}/seed{seed}"
 
 
-rule forced_run_case:
+use rule resolve_scene as resolve_forced_case with:
+    input:
+        base=lambda w: workdir_path(FORCED_STUDY.base),
+        calibration=[],
+    output:
+        "results/forced/scenes/{case}/seed{seed}.yaml",
+    log:
+        "logs/resolve_scene/forced/{case}/seed{seed}.log",
+    wildcard_constraints:
+        case="|".join(FORCED_STUDY.all_cases) if FORCED_STUDY else "(?!)",
+    params:
+        overrides=lambda w: FORCED_STUDY.case_overrides(w.case, int(w.seed)),
+
+
+use rule run_case as forced_run_case with:
+    input:
+        scene=rules.resolve_forced_case.output[0],
     output:
         trace=f"{FORCED_RUN}/trace.csv",
         sidecar=f"{FORCED_RUN}/trace.json",
@@ -33,30 +50,7 @@ rule forced_run_case:
         case="|".join(FORCED_STUDY.all_cases) if FORCED_STUDY else "(?!)",
         engine="|".join(ENGINES),
         seed=r"\d+",
-    # cluster resources as run_case's (common.smk "Cluster resources"), from the scene
-    group:
-        run_group
-    conda:
-        "../envs/damper.yaml"
-    threads: engine_threads
-    resources:
-        tasks=slurm_tasks,
-        cpus_per_task=cpus_per_task,
-        mpi=mpi_launcher,
-        runtime=lambda w, attempt: cluster_resources.run_minutes(
-            FORCED_STUDY.scene(w.case, int(w.seed)), w.engine, attempt, ranks=mpi_tasks(w)
-        ),
-        mem_mb=lambda w, attempt: cluster_resources.run_mem_mb(
-            FORCED_STUDY.scene(w.case, int(w.seed)), w.engine, attempt, ranks=mpi_tasks(w)
-        ),
-    params:
-        study=FORCED_STUDY.path if FORCED_STUDY else None,
-        # the resolved scene's digest: a run reruns when its own scene changes
-        scene_hash=lambda w: FORCED_STUDY.scene(w.case, int(w.seed)).digest(),
-        options=engine_options,
-        rundir=lambda w, output: os.path.dirname(output.trace),
-    script:
-        "../scripts/forced_run.py"
+    priority: 0
 
 
 rule forced_table:

@@ -1,4 +1,4 @@
-# The decay measures beside the headline (issue 11): the threshold sensitivity of the
+# The decay measures beside the headline (docs/results/hypotheses/): the threshold sensitivity of the
 # paper's studies (part of `rule all`), and the hypothesis study (target `hypotheses`, not
 # in `rule all`): the paper's three studies under named assumption sets
 # (config/studies/hypotheses.yaml, damper_analysis.studies.hypotheses), each on its own
@@ -29,7 +29,7 @@ rule threshold_table:
         "../scripts/threshold_table.py"
 
 
-rule hyp_resolve_scene:
+use rule resolve_scene as hyp_resolve_scene with:
     input:
         base=hyp_base,
         calibration=hyp_calibration_file,
@@ -39,16 +39,12 @@ rule hyp_resolve_scene:
         "logs/hypotheses/resolve_scene/{hset}/{study}/{case}/seed{seed}.log",
     wildcard_constraints:
         hset="|".join(HYP_SETS) or "(?!)",
-    localrule: True
-    conda:
-        "../envs/damper.yaml"
+    priority: 0
     params:
         overrides=lambda w: hypotheses_lib.run_overrides(HYP_STUDY, w.hset, w.study, w.case, int(w.seed), OVERRIDES),
-    script:
-        "../scripts/resolve_scene.py"
 
 
-rule hyp_run_case:
+use rule run_case as hyp_run_case with:
     input:
         scene=HYP_SCENE,
     output:
@@ -61,22 +57,7 @@ rule hyp_run_case:
         "results/hypotheses/benchmarks/{hset}/{study}/{case}/{engine}/seed{seed}.tsv"
     wildcard_constraints:
         hset="|".join(HYP_SETS) or "(?!)",
-    group:
-        run_group
-    conda:
-        "../envs/damper.yaml"
-    threads: engine_threads
-    resources:
-        tasks=slurm_tasks,
-        cpus_per_task=cpus_per_task,
-        mpi=mpi_launcher,
-        runtime=run_case_runtime,
-        mem_mb=run_case_mem_mb,
-    params:
-        options=engine_options,
-        rundir=lambda w, output: os.path.dirname(output.trace),
-    script:
-        "../scripts/run_case.py"
+    priority: 0
 
 
 rule hyp_calibrate:

@@ -68,7 +68,7 @@ rule plot_summary:
         "../scripts/plot_summary.py"
 
 
-# Figures from data the runs already hold (issue 15): damping ratio and log decrement
+# Figures from data the runs already hold (docs/results/forced/): damping ratio and log decrement
 # versus amplitude per study (every engine and seed), and the energy budget over time of
 # each study's first case (reference engine, first seed).
 rule plot_damping:

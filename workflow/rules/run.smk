@@ -4,6 +4,15 @@
 # metrics.json, all in the run directory. A failed run raises with its log named; the
 # declared outputs are then absent (Snakemake also removes any it finds), so a rerun can
 # never mistake a failed case for a finished one.
+#
+# This is the one run rule of every study: each derives its own with `use rule run_case
+# as ... with:` (its resolved scene as input, its run folder as output; verification,
+# stability, hypotheses, forced), so every run is planned, resourced and logged alike by
+# the one script. A run's scene is always a resolved file (`resolve_scene` and the rules
+# derived from it). The script runs each (scene, run folder) pair of its input and
+# output lists in turn: a rule whose `scene` and outputs are expanded over the seeds of a
+# case runs them as one job, the change that batching the seeds needs (CONTRIBUTING.md
+# "Adding a study").
 
 
 rule run_case:
@@ -34,6 +43,5 @@ rule run_case:
         mem_mb=run_case_mem_mb,
     params:
         options=engine_options,
-        rundir=lambda w, output: os.path.dirname(output.trace),
     script:
         "../scripts/run_case.py"

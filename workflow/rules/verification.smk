@@ -1,11 +1,25 @@
 # Single-contact verification beside the studies: one sphere dropped on the floor of a
-# held box, for each restitution in `verification.restitution`, on every engine. The
-# achieved restitution (energy lost in the bounce) must equal the scene's.
+# held box, for each restitution in `verification.restitution`, on every engine, and the
+# oblique impacts (studies/oblique.py). The achieved restitution (energy lost in the
+# bounce) must equal the scene's. Each case's scene is resolved once (resolve_verification)
+# and run by the one run rule (run.smk).
 
 
-rule run_verification:
+use rule resolve_scene as resolve_verification with:
     input:
-        scene=locate(VER["scene"]) if VER["enabled"] else [],
+        base=locate(VER["scene"]) if VER["enabled"] else [],
+        calibration=[],
+    output:
+        "results/verification/{vcase}/scene.yaml",
+    log:
+        "logs/resolve_scene/verification/{vcase}.log",
+    params:
+        overrides=lambda w: verification_overrides(w.vcase),
+
+
+use rule run_case as run_verification with:
+    input:
+        scene=rules.resolve_verification.output[0],
     output:
         trace="results/verification/{vcase}/{engine}/trace.csv",
         sidecar="results/verification/{vcase}/{engine}/trace.json",
@@ -14,19 +28,7 @@ rule run_verification:
         "results/verification/{vcase}/{engine}/run.log",
     benchmark:
         "results/benchmarks/run_verification/{vcase}/{engine}.tsv"
-    conda:
-        "../envs/damper.yaml"
-    threads: engine_threads
-    resources:
-        tasks=mpi_tasks,
-        cpus_per_task=cpus_per_task,
-        mpi=mpi_launcher,
-    params:
-        overrides=verification_overrides,
-        options=engine_options,
-        rundir=lambda w, output: os.path.dirname(output.trace),
-    script:
-        "../scripts/run_case.py"
+    priority: 0
 
 
 rule verification_table:

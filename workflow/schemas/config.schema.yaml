@@ -243,7 +243,7 @@ properties:
   forced:
     type: object
     additionalProperties: false
-    description: the forced-response study (target `forced`, not part of `rule all`; issue 15)
+    description: the forced-response study (target `forced`, not part of `rule all`; docs/results/forced/)
     properties:
       study: {type: string, description: the forced study file (config/studies/forced.yaml)}
     required: [study]

@@ -4,8 +4,8 @@ import pandas as pd
 import yaml
 
 from damper_analysis.studies.accuracy import measure_verdicts, pareto_front, recommend, setting_table
+from damper_analysis.studies.figures.accuracy import accuracy_plot
 from damper_analysis.studies.job import logged
-from damper_analysis.studies.plots import accuracy_plot
 
 sm = snakemake
 p = sm.params

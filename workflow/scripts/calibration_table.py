@@ -3,8 +3,8 @@
 import pandas as pd
 
 from damper_analysis.studies.calibration import read_calibration_record
+from damper_analysis.studies.figures.paper import calibration_plot
 from damper_analysis.studies.job import logged
-from damper_analysis.studies.plots import calibration_plot
 
 sm = snakemake
 with logged(sm):

@@ -3,8 +3,8 @@ Gamma, per frequency and engine (seed mean, bars: standard deviation)."""
 
 import pandas as pd
 
+from damper_analysis.studies.figures.forced import forced_plot
 from damper_analysis.studies.job import logged
-from damper_analysis.studies.plots import forced_plot
 
 sm = snakemake
 with logged(sm):

@@ -4,8 +4,8 @@ deviation), the empty box's closed form and the natural frequencies beside it.""
 
 import pandas as pd
 
+from damper_analysis.studies.figures.forced import frequency_response_plot
 from damper_analysis.studies.job import logged
-from damper_analysis.studies.plots import frequency_response_plot
 
 sm = snakemake
 with logged(sm):

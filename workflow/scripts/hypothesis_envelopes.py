@@ -1,9 +1,9 @@
-"""The two regimes of the baseline set's runs (studies.plots.envelopes_plot)."""
+"""The two regimes of the baseline set's runs (studies/figures/hypotheses.py envelopes_plot)."""
 
 import pandas as pd
 
+from damper_analysis.studies.figures.hypotheses import envelopes_plot
 from damper_analysis.studies.job import logged
-from damper_analysis.studies.plots import envelopes_plot
 
 sm = snakemake
 p = sm.params

@@ -7,8 +7,8 @@ import yaml
 from damper_analysis.studies import hypotheses as H
 from damper_analysis.studies import verdicts as V
 from damper_analysis.studies.calibration import read_calibration_record
+from damper_analysis.studies.figures.hypotheses import hypotheses_plot
 from damper_analysis.studies.job import logged
-from damper_analysis.studies.plots import hypotheses_plot
 from damper_analysis.studies.thresholds import threshold_orders
 
 sm = snakemake

@@ -2,8 +2,8 @@
 
 import json
 
+from damper_analysis.studies.figures.paper import damping_plot
 from damper_analysis.studies.job import logged
-from damper_analysis.studies.plots import damping_plot
 
 sm = snakemake
 p = sm.params

@@ -2,8 +2,8 @@
 
 import pandas as pd
 
+from damper_analysis.studies.figures.paper import decay_grid
 from damper_analysis.studies.job import logged
-from damper_analysis.studies.plots import decay_grid
 
 sm = snakemake
 p = sm.params

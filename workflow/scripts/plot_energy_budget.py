@@ -2,8 +2,8 @@
 
 import pandas as pd
 
+from damper_analysis.studies.figures.paper import energy_budget_plot
 from damper_analysis.studies.job import logged
-from damper_analysis.studies.plots import energy_budget_plot
 
 sm = snakemake
 with logged(sm):

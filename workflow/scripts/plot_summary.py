@@ -2,7 +2,7 @@
 
 import pandas as pd
 
-from damper_analysis.studies import plots
+from damper_analysis.studies.figures import paper as plots
 from damper_analysis.studies.job import logged
 
 sm = snakemake

@@ -7,8 +7,8 @@ import pandas as pd
 from damper_analysis.model.scene import load_scene
 from damper_analysis.results.trace import read_trace
 from damper_analysis.studies.crosscheck import bounces, drop_restitution
+from damper_analysis.studies.figures.verification import verification_plot
 from damper_analysis.studies.job import logged
-from damper_analysis.studies.plots import verification_plot
 
 sm = snakemake
 with logged(sm):

@@ -26,11 +26,11 @@ the two).
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 from functools import cached_property
 from pathlib import Path
-from typing import Any
+from typing import Any, ClassVar
 
 import numpy as np
 import pandas as pd
@@ -42,6 +42,7 @@ from damper_analysis.model.scene import Scene, required
 from damper_analysis.model.yamlio import load_mapping
 from damper_analysis.results.forced import amplitude_reduction
 from damper_analysis.results.metrics import read_metrics
+from damper_analysis.studies.protocol import Run, StudyProtocol
 from damper_analysis.studies.tables import SEED_KEY, case_scene, compose, value_label
 
 KEYS = {
@@ -104,7 +105,10 @@ class Resonance:
 
 
 @dataclass(frozen=True)
-class ForcedStudy:
+class ForcedStudy(StudyProtocol):
+    """The forced study as a study (studies/protocol.py): the Gamma sweep at each frequency
+    and the resonance sweep, each run a case's overrides of the base scene."""
+
     path: Path
     base: Path
     cases: dict[str, ForcedCase]
@@ -116,6 +120,15 @@ class ForcedStudy:
     rows_per_cycle: int = 100
     resonance: Resonance | None = None
     engine_frequencies: dict = field(default_factory=dict)  # engine -> the frequencies it runs (default: all)
+    figures: ClassVar[str] = "damper_analysis.studies.figures.forced"
+
+    def planned_runs(self, engines: Iterable[str]) -> list[Run]:
+        """Every run of both sweeps on these engines (runs, then resonance_runs)."""
+        use = list(engines)
+        return [
+            Run({"case": c, "engine": e, "seed": s}, self.base, self.case_overrides(c, s))
+            for c, e, s in [*self.runs(use), *self.resonance_runs(use)]
+        ]
 
     @property
     def resonance_cases(self) -> dict[str, ResonanceCase]:

@@ -10,19 +10,21 @@ engine: its tolerances where its tallies are not exact, a shorter `ci` on a slow
 
 from __future__ import annotations
 
+from collections.abc import Iterable
 from dataclasses import dataclass, field, replace
 from pathlib import Path
+from typing import Annotated, ClassVar
 
 import numpy as np
-import yaml
+from pydantic import Field, model_validator
 
 from damper_analysis.engines import ENGINES, get_engine
 from damper_analysis.model.packaged import config_path
 from damper_analysis.model.scene import Scene, deep_merge, load_scene
 from damper_analysis.results.trace import Trace
+from damper_analysis.studies.protocol import Run, Spec, StudyProtocol, load_spec
 
 STUDY = config_path("studies", "stability.yaml")
-PER_ENGINE_KEYS = ("max_overlap_ratio", "balance_tolerance", "ci")
 
 
 @dataclass(frozen=True)
@@ -51,45 +53,107 @@ class StabilityCase:
         return replace(self, **own)
 
 
-def runs(cases: list[StabilityCase], engines: list[str]) -> list[tuple[str, str]]:
-    """(case, engine) of every run of the pipeline's stability target: each case on the
-    engines it lists that are among `engines`, in their order."""
-    return [(c.name, e) for c in cases for e in engines if e in c.engines]
+Ratio = Annotated[float, Field(gt=0)]
 
 
-def _per_engine(name: str, defaults: dict, case: dict) -> dict:
-    """The case's per-engine entries over the defaults' (merged key by key), checked."""
-    out = deep_merge(defaults, case)
-    for engine, entry in out.items():
-        if engine not in ENGINES:
-            raise ValueError(f"stability case {name}: per_engine names engine {engine!r}; allowed: {list(ENGINES)}")
-        unknown = set(entry) - set(PER_ENGINE_KEYS)
-        if unknown:
-            raise ValueError(
-                f"stability case {name}: per_engine.{engine} has {sorted(unknown)}; allowed: {list(PER_ENGINE_KEYS)}"
-            )
-    return out
+class PerEngine(Spec):
+    """What differs on one engine: its tolerances, its `ci` over the case's."""
+
+    max_overlap_ratio: Ratio | None = None
+    balance_tolerance: Ratio | None = None
+    ci: dict | None = None
 
 
-def load_cases(path: Path = STUDY) -> list[StabilityCase]:
-    raw = yaml.safe_load(Path(path).read_text())
-    d = raw["defaults"]
-    out = []
-    for name, c in raw["cases"].items():
-        out.append(
-            StabilityCase(
-                name=name,
-                why=c["why"],
-                scene_path=Path(path).parent / c.get("scene", raw["base_scene"]),
-                overrides=c.get("overrides", {}),
-                ci_overrides=c.get("ci", d["ci"]),
-                max_overlap_ratio=c.get("max_overlap_ratio", d["max_overlap_ratio"]),
-                balance_tolerance=c.get("balance_tolerance", d["balance_tolerance"]),
-                engines=tuple(c.get("engines", list(ENGINES))),
-                per_engine=_per_engine(name, d.get("per_engine", {}), c.get("per_engine", {})),
-            )
+class Defaults(Spec):
+    max_overlap_ratio: Ratio
+    balance_tolerance: Ratio
+    ci: dict
+    per_engine: dict[str, PerEngine] = Field(default_factory=dict)
+
+
+class CaseSpec(Spec):
+    why: str
+    scene: str | None = None  # relative to the study file; default base_scene
+    overrides: dict = Field(default_factory=dict)
+    ci: dict | None = None
+    max_overlap_ratio: Ratio | None = None
+    balance_tolerance: Ratio | None = None
+    engines: list[str] | None = None
+    per_engine: dict[str, PerEngine] = Field(default_factory=dict)
+
+
+class StabilitySpec(Spec):
+    """config/studies/stability.yaml (its header says what each key is)."""
+
+    base_scene: str
+    defaults: Defaults
+    cases: dict[str, CaseSpec]
+
+    @model_validator(mode="after")
+    def _known_engines(self) -> StabilitySpec:
+        blocks = [("defaults", self.defaults.per_engine)]
+        for name, c in self.cases.items():
+            blocks.append((f"cases.{name}", c.per_engine))
+            for e in c.engines or []:
+                if e not in ENGINES:
+                    raise ValueError(f"cases.{name}.engines: {e!r} is not an engine; allowed: {', '.join(ENGINES)}")
+        for where, per in blocks:
+            for e in per:
+                if e not in ENGINES:
+                    raise ValueError(f"{where}.per_engine: {e!r} is not an engine; allowed: {', '.join(ENGINES)}")
+        return self
+
+
+def _per_engine(defaults: dict[str, PerEngine], case: dict[str, PerEngine]) -> dict:
+    """The case's per-engine entries over the defaults' (merged key by key)."""
+    return deep_merge(
+        {e: p.model_dump(exclude_none=True) for e, p in defaults.items()},
+        {e: p.model_dump(exclude_none=True) for e, p in case.items()},
+    )
+
+
+@dataclass(frozen=True)
+class StabilityStudy(StudyProtocol):
+    """The hard cases as a study (studies/protocol.py): each case on each engine it lists."""
+
+    path: Path
+    study: StabilitySpec
+    cases: tuple[StabilityCase, ...]
+    figures: ClassVar[str] = ""  # a table only (workflow/scripts/stability_table.py)
+
+    def planned_runs(self, engines: Iterable[str]) -> list[Run]:
+        """Each case's full scene on the engines it lists that are among `engines`."""
+        return [
+            Run({"case": c.name, "engine": e}, c.scene_path, c.overrides)
+            for c, e in ((c, e) for c in self.cases for e in engines if e in c.engines)
+        ]
+
+
+def load_study(path: str | Path = STUDY) -> StabilityStudy:
+    """The stability study file, validated (StabilitySpec through the strict loader)."""
+    path = Path(path)
+    spec = load_spec(path, StabilitySpec, "stability study")
+    d = spec.defaults
+    cases = tuple(
+        StabilityCase(
+            name=name,
+            why=c.why,
+            scene_path=path.parent / (c.scene or spec.base_scene),
+            overrides=c.overrides,
+            ci_overrides=c.ci if c.ci is not None else d.ci,
+            max_overlap_ratio=c.max_overlap_ratio if c.max_overlap_ratio is not None else d.max_overlap_ratio,
+            balance_tolerance=c.balance_tolerance if c.balance_tolerance is not None else d.balance_tolerance,
+            engines=tuple(c.engines) if c.engines is not None else tuple(ENGINES),
+            per_engine=_per_engine(d.per_engine, c.per_engine),
         )
-    return out
+        for name, c in spec.cases.items()
+    )
+    return StabilityStudy(path, spec, cases)
+
+
+def load_cases(path: str | Path = STUDY) -> list[StabilityCase]:
+    """The hard cases of a stability study file (load_study)."""
+    return list(load_study(path).cases)
 
 
 def balance_checked(engine: str) -> bool:
