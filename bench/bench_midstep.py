@@ -1,4 +1,4 @@
-"""What thinning YADE's mid-step samples saves, and what it costs in accuracy (issue 13).
+"""What thinning YADE's mid-step samples saves, and what it costs in accuracy (docs/results/cost/).
 
 YADE's second-order tallies add a mid-step term sampled by a Python pass over the contacts
 (templates/yade/midstep.py.j2). In a settled bed that pass is the run's largest cost, so

@@ -1,4 +1,4 @@
-"""What stopping each free decay once it has decayed would save (issue 13), read from the
+"""What stopping each free decay once it has decayed would save (docs/results/cost/), read from the
 traces and benchmark files of a pipeline run that ran every case to its full duration.
 
 A run could stop once its half-cycle peak envelope is below the fit floor (FIT_FLOOR, 0.5 %

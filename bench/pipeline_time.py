@@ -1,4 +1,4 @@
-"""Where a pipeline run's time goes: the per-rule split of a Snakemake run (issue 13).
+"""Where a pipeline run's time goes: the per-rule split of a Snakemake run (docs/results/cost/).
 
 Reads one Snakemake log (default: the newest under .snakemake/log/ of --directory) and the
 benchmark files the rules write (results/benchmarks/**.tsv, the CPU time of each engine

@@ -1,7 +1,7 @@
 """Restitution achieved by one wall impact at the step a damper run actually uses.
 
 Each engine's law is mapped so that a contact achieves the scene's restitution e as
-dt -> 0; at a finite step the achieved value drifts (issue 12). For each material of the
+dt -> 0; at a finite step the achieved value drifts (docs/results/agreement/). For each material of the
 paper's material study this takes the run's setting (the pipeline's `overrides` of
 config/config.yaml: softening and step fraction) on the baseline scene with that material,
 reads the run's time step and expected impact speed, and runs one normal impact of a

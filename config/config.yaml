@@ -16,7 +16,7 @@ skip_unavailable_engines: false
 # so the spread over seeds is the yardstick of every comparison.
 seeds: [1, 2, 3]
 # Every engine runs every seed: an engine's agreement with the reference is judged on its
-# own seed spread (issue 12; on one seed YADE's 100-sphere case looked +21 % off with nothing
+# own seed spread (docs/results/agreement/; on one seed YADE's 100-sphere case looked +21 % off with nothing
 # to say whether that was its seed). A slow engine may still run only the first N seeds,
 # e.g. `engine_seeds: {yade: 1}` (a YADE run costs 8-30 times the reference's CPU time).
 engine_seeds: {}
@@ -117,13 +117,13 @@ verification:
     # (measured within 0.2 %); at 0.7 the unclipped law's attractive tail adds 4 % of spin
     # in gross sliding (+11 % at 0.5), a property of the law, not an error.
     restitution: 0.9
-    gross_tolerance: 0.01             # relative, against the formulas (issue 12)
-    partial_tolerance: 0.02           # relative, engine against the reference (issue 12)
+    gross_tolerance: 0.01             # relative, against the formulas (docs/results/agreement/)
+    partial_tolerance: 0.02           # relative, engine against the reference (docs/results/agreement/)
 
-# What accuracy costs in time (target `accuracy`, issue 6): the baseline scene over time
+# What accuracy costs in time (target `accuracy`, docs/results/accuracy/): the baseline scene over time
 # steps and contact softening, on every engine, repeated over seeds (the noise floor).
 accuracy:
-  # Not part of `rule all` (issue 13): the study characterises the method (error against CPU
+  # Not part of `rule all` (docs/results/cost/): the study characterises the method (error against CPU
   # time per setting), not the damper, and its stiff-contact YADE runs were 2/3 of the
   # default run's CPU. Its own target: `snakemake --profile profiles/default accuracy`;
   # its measured tables are in docs/results/accuracy/. `enabled: true` puts it back in `all`.
@@ -143,14 +143,14 @@ stability:
   study: config/studies/stability.yaml
   engines: [reference, liggghts, yade]
 
-# Why the paper's trends differ (target `hypotheses`, issue 11; not part of `rule all`): the
+# Why the paper's trends differ (target `hypotheses`, docs/results/hypotheses/; not part of `rule all`): the
 # paper's three studies under named assumption sets, each scored against the paper's
 # order (config/studies/hypotheses.yaml says what supports and refutes each hypothesis).
 hypotheses:
   study: config/studies/hypotheses.yaml
   # sets: [today, cn07]   # run only these sets (and those they read runs from); default all
 
-# Forced response (target `forced`, issue 15; not part of `rule all`): the fill's effective
+# Forced response (target `forced`, docs/results/forced/; not part of `rule all`): the fill's effective
 # mass and damping and loss factor versus Gamma = A omega^2 / g at two frequencies.
 forced:
   study: config/studies/forced.yaml

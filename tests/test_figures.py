@@ -8,7 +8,8 @@ import pytest
 from matplotlib.collections import LineCollection
 
 from damper_analysis.model.packaged import config_path
-from damper_analysis.studies import plots, tables
+from damper_analysis.studies import tables
+from damper_analysis.studies.figures import paper as plots
 
 
 @pytest.fixture
@@ -20,7 +21,7 @@ def captured(monkeypatch):
         fig.canvas.draw()
         figures.append(fig)
 
-    monkeypatch.setattr(plots, "_save", keep)
+    monkeypatch.setattr(plots, "save", keep)
     return figures
 
 

@@ -43,7 +43,7 @@ accuracy:
   targets: [0.01, 0.05]
 hypotheses:
   study: .test/config/studies/hypotheses.yaml
-# Forced response (target `forced`, issue 15; not part of `rule all`): the fill's effective
+# Forced response (target `forced`, docs/results/forced/; not part of `rule all`): the fill's effective
 # mass and damping and loss factor versus Gamma = A omega^2 / g at two frequencies.
 forced:
   study: .test/config/studies/forced.yaml

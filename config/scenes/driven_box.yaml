@@ -1,4 +1,4 @@
-# Verification of the force-driven box (issue 15): the box of 0.1 kg on its spring
+# Verification of the force-driven box (docs/results/forced/): the box of 0.1 kg on its spring
 # (k = 400 N/m) and damper C, pushed by F(t) = F0 sin(2 pi f t) from rest, with its fill
 # absent: one sphere floats at the centre without gravity and is never reached by a wall
 # (the box's largest excursion, 2 x the steady 3 mm, is well inside the 18 mm gap), so the

@@ -1,4 +1,4 @@
-# Verification of the force column (issue 15): one 8 mm steel sphere resting on the floor of
+# Verification of the force column (docs/results/forced/): one 8 mm steel sphere resting on the floor of
 # a box shaken horizontally, X = A sin(2 pi f t). While it rolls without slipping its force
 # on the box is -(2/7) m X'' (effective mass 2m/7, nothing dissipated); it rolls as long as
 # the friction it needs, (2/7) m |X''|, is below mu m g, i.e. |X''| < 3.5 mu g, and slips

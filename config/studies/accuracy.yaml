@@ -1,4 +1,4 @@
-# What accuracy costs in time (issue 6): the baseline damper over time steps and contact
+# What accuracy costs in time (docs/results/accuracy/): the baseline damper over time steps and contact
 # softening, on every engine and several packing seeds (config/config.yaml `accuracy`).
 # Each setting's error is measured against the engine's converged value (its finest
 # setting, `timestep/f010`), seed by seed, and the seed-to-seed spread is the noise

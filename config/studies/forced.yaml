@@ -1,4 +1,4 @@
-# The forced response of the baseline fill (issue 15; target `forced`, not in `rule all`):
+# The forced response of the baseline fill (docs/results/forced/; target `forced`, not in `rule all`):
 # the box driven by X = A sin(2 pi f t) at each frequency and each Gamma = A omega^2 / g,
 # every case on every engine and seed; the fill's effective mass and damping of
 # F_p = -m_eff X'' - c_eff X' over whole cycles, its energy per cycle and loss factor

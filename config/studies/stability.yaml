@@ -1,4 +1,4 @@
-# Hard cases that must stay numerically stable (issue 6). Each case is the baseline scene
+# Hard cases that must stay numerically stable (README.md "Hard cases"). Each case is the baseline scene
 # with overrides; `ci` gives the shortened run used in the test suite (tests/stability),
 # the pipeline's stability target runs the full `numerics`. SI units.
 # Every case must show: no NaN, no particle outside the box, max overlap / radius below

@@ -30,7 +30,7 @@ import pandas as pd
 from damper_analysis import __version__
 from damper_analysis.model.derived import Derived, stable_derived
 from damper_analysis.model.packing import Packing, pack
-from damper_analysis.model.scene import Scene, dump_scene
+from damper_analysis.model.scene import Effects, Scene, dump_scene
 from damper_analysis.results.metrics import METRICS_FILE
 from damper_analysis.results.trace import SIDECAR, TABLE, Trace, write_trace
 
@@ -165,9 +165,10 @@ class Capabilities:
         return None
 
 
-# The scene effects every Effects field names, and the Hertz-Mindlin law of LIGGGHTS 3.8
-# (model hertz, tangential history, rolling_friction cdt) that the reference implements too.
-EVERY_EFFECT = frozenset({"gravity", "friction", "rolling_resistance", "damper", "settling"})
+# Every scene effect (the fields of model/scene.py Effects: a new effect is in it at once),
+# and the Hertz-Mindlin law of LIGGGHTS 3.8 (model hertz, tangential history,
+# rolling_friction cdt) that the reference implements too.
+EVERY_EFFECT = frozenset(Effects.model_fields)
 HERTZ_MINDLIN = {
     "normal": LawPart(("hertz",)),
     "tangential": LawPart(("mindlin", "off")),

@@ -1,6 +1,6 @@
 """Contact damping as the paper writes it: one damping constant for every contact.
 
-The paper's normal force (eq. 1, exponents corrected; PAPER.md) is
+The paper's normal force (eq. 1, exponents corrected; docs/paper.md) is
 
     f_n = k_n delta^(3/2) + c_n delta^(1/4) d(delta)/dt,     k_n = 4/3 E* sqrt(R*),
 

@@ -1,7 +1,7 @@
 """The envelope of a free decay, read whole: half-cycle peaks, the threshold crossing, and
 a two-regime fit.
 
-A particle damper's free decay has two regimes (issue 11; DESIGN.md "The standard
+A particle damper's free decay has two regimes (docs/results/hypotheses/README.md; docs/design.md "The standard
 trace"). While the box acceleration exceeds about mu g (amplitude above ~ mu g / omega^2)
 the bed slides and collides: the amplitude falls fast, by a friction-like step per half
 cycle plus a part proportional to the amplitude. Below it the bed moves with the box and

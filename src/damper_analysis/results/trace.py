@@ -22,7 +22,7 @@ produce is absent, never filled with zeros):
     e_input                              cumulative work input of a prescribed motion
     max_overlap_ratio                    largest overlap / radius since the previous row
 
-Extensions to docs/design.md's list: f_particles (issue 15: forced response), e_diss_friction, e_diss_rolling and e_diss_history (YADE
+Extensions to docs/design.md's list: f_particles (docs/results/forced/: forced response), e_diss_friction, e_diss_rolling and e_diss_history (YADE
 and the reference solver report Coulomb slip apart from tangential damping), e_diss_pp/e_diss_pw
 and max_overlap_ratio (stability). The sidecar `trace.json` holds engine, engine_version,
 scene name and hash, dt, steps, wall_seconds, warnings and the per-engine parameter

@@ -22,9 +22,11 @@ import pandas as pd
 
 from damper_analysis.model.scene import Scene, load_scene
 from damper_analysis.results.metrics import Metrics, names
+from damper_analysis.results.trace import MECHANISMS
 from damper_analysis.studies.tables import dotted_get
 
-MECHANISM_KEYS = ["damper", "normal", "tangential", "friction", "rolling", "pp", "pw"]
+# the dissipation mechanisms of a trace (results/trace.py MECHANISMS) and its pp/pw split
+MECHANISM_KEYS = [c.removeprefix("e_diss_") for c in (*MECHANISMS, "e_diss_pp", "e_diss_pw")]
 # The envelope's measures (results/envelope.py) kept per run beside the headline decay_time,
 # and the locked-bed references: the record's groups (results/metrics.py Metrics).
 ENVELOPE_KEYS = names("decay", "reference")

@@ -45,7 +45,7 @@ from damper_analysis.model.scene import Scene, required
 from damper_analysis.results import statistics as st
 from damper_analysis.results.trace import Trace
 
-# What an engine's agreement with the reference is judged on (issue 12): the energy
+# What an engine's agreement with the reference is judged on (docs/results/agreement/): the energy
 # dissipated in the first 3 periods and the decay time. The energy reads the dynamics before
 # the packings' chaos parts the runs (its seed spread is 0.3-2 % over 3 seeds, the decay
 # time's 2-50 %), so it resolves a difference of law that the decay time's seed noise hides.

@@ -10,7 +10,7 @@ multiplied by a safety factor, never below a floor, and doubled on every retry (
 
 Where the numbers come from (this 2-core machine; README "Measured here"):
 - cost per step, on a quiet machine: bench/bench_engines.py (baseline, 70 steel 4 mm
-  spheres): LIGGGHTS 12.8, YADE -j1 32-48 us/step, the reference 5.3 (issue 13);
+  spheres): LIGGGHTS 12.8, YADE -j1 32-48 us/step, the reference 5.3 (docs/results/cost/);
   bench/bench_reference.py on a dense settled bed (2.5 contacts a sphere; 2026-12-19,
   CPU time, load 6-9): the reference 15.8 us/step at 70 spheres, 0.28 us per
   particle-step at 700, 0.30-0.32 at 7,000 (0.62 at load 8, where the other jobs share the

@@ -1,7 +1,7 @@
 """Replication of verdicts: a verdict is established only when a second sample of packing
 seeds, disjoint from the first, gives the same resolved verdict.
 
-The hypothesis study (studies/hypotheses.py) judges each stated test by seed-paired
+The hypothesis study (studies/hypotheses/) judges each stated test by seed-paired
 t-tests, Holm-corrected across the set's comparisons; run again on other seeds (config
 `hypotheses.seeds`) it gives a second verdicts table, and `replication` sets the two side
 by side: *established* (supported twice, or refuted twice), *flipped* (supported on one
