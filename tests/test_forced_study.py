@@ -71,6 +71,8 @@ def test_cases_are_named_from_their_values_and_drive_at_gamma():
         ({"overrides": {"particles.count": 0}}, ["particles", "count"]),
         ({"gammas": [1.0]}, ["gammas", "allowed"]),
         ({"engine_frequencies": {"yade": [12.0]}}, ["engine_frequencies.yade", "12.0", "frequencies"]),
+        ({"engine_seeds": {"yade": 0}}, ["engine_seeds", "'yade': 0", ">= 1"]),
+        ({"engine_seeds": {"lammps": 1}}, ["engine_seeds", "lammps", "engines"]),
         ({"resonance": {"force": 0.06, "frequencies": [9.0]}}, ["resonance.empty", "required"]),
         ({"resonance": {"force": -1, "frequencies": [9.0], "empty": {}}}, ["resonance.force", "-1", "> 0"]),
         ({"resonance": {"force": 1, "frequencies": [], "empty": {}}}, ["resonance.frequencies", "non-empty"]),

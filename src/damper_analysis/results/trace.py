@@ -43,29 +43,6 @@ import pandas as pd
 TABLE = "trace.csv"
 SIDECAR = "trace.json"
 
-COLUMNS = [
-    "t",
-    "box_x",
-    "box_v",
-    "f_particles",
-    "e_box_kin",
-    "e_spring",
-    "e_part_kin",
-    "e_part_rot",
-    "e_part_pot",
-    "e_contact",
-    "e_diss_damper",
-    "e_diss_normal",
-    "e_diss_tangential",
-    "e_diss_friction",
-    "e_diss_rolling",
-    "e_diss_history",
-    "e_diss_pp",
-    "e_diss_pw",
-    "e_diss_total",
-    "e_input",
-    "max_overlap_ratio",
-]
 STORED = ["e_box_kin", "e_spring", "e_part_kin", "e_part_rot", "e_part_pot", "e_contact"]
 MECHANISMS = [
     "e_diss_damper",
@@ -74,6 +51,19 @@ MECHANISMS = [
     "e_diss_friction",
     "e_diss_rolling",
     "e_diss_history",
+]
+COLUMNS = [
+    "t",
+    "box_x",
+    "box_v",
+    "f_particles",
+    *STORED,
+    *MECHANISMS,
+    "e_diss_pp",
+    "e_diss_pw",
+    "e_diss_total",
+    "e_input",
+    "max_overlap_ratio",
 ]
 REQUIRED_META = ["engine", "engine_version", "scene", "scene_hash", "dt", "steps", "wall_seconds", "warnings"]
 

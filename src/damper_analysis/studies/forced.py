@@ -42,6 +42,7 @@ from damper_analysis.model.scene import Scene, required
 from damper_analysis.model.yamlio import load_mapping
 from damper_analysis.results.forced import amplitude_reduction
 from damper_analysis.results.metrics import read_metrics
+from damper_analysis.studies.plan import Matrix
 from damper_analysis.studies.protocol import Run, StudyProtocol
 from damper_analysis.studies.tables import SEED_KEY, case_scene, compose, value_label
 
@@ -95,9 +96,7 @@ class Resonance:
 
     force: float
     cases: dict[str, ResonanceCase]
-    engines: tuple[str, ...]
-    seeds: tuple[int, ...]
-    engine_seeds: dict = field(default_factory=dict)
+    matrix: Matrix
     overrides: dict = field(default_factory=dict)
     empty: dict = field(default_factory=dict)
     cycles: int = 16
@@ -112,9 +111,7 @@ class ForcedStudy(StudyProtocol):
     path: Path
     base: Path
     cases: dict[str, ForcedCase]
-    engines: tuple[str, ...]
-    seeds: tuple[int, ...]
-    engine_seeds: dict = field(default_factory=dict)
+    matrix: Matrix
     overrides: dict = field(default_factory=dict)
     cycles: int = 8
     rows_per_cycle: int = 100
@@ -198,14 +195,14 @@ class ForcedStudy(StudyProtocol):
 
     def runs(self, engines: list[str] | None = None) -> list[tuple[str, str, int]]:
         """(case, engine, seed) of every prescribed-motion run: each engine on its first
-        engine_seeds seeds, at its engine_frequencies (all when not given)."""
-        use = [e for e in self.engines if engines is None or e in engines]
+        engine_seeds seeds (plan.Matrix), at its engine_frequencies (all when not given)."""
+        use = [e for e in self.matrix.engines if engines is None or e in engines]
         return [
             (c, e, s)
             for c, case in self.cases.items()
             for e in use
             if case.frequency in self.engine_frequencies.get(e, [case.frequency])
-            for s in self.seeds[: self.engine_seeds.get(e, len(self.seeds))]
+            for s in self.matrix.seeds_of(e)
         ]
 
     def resonance_runs(self, engines: list[str] | None = None) -> list[tuple[str, str, int]]:
@@ -214,11 +211,11 @@ class ForcedStudy(StudyProtocol):
         res = self.resonance
         if res is None:
             return []
-        use = [e for e in res.engines if engines is None or e in engines]
+        use = [e for e in res.matrix.engines if engines is None or e in engines]
         out = []
         for name, c in res.cases.items():
             for e in use:
-                seeds = res.seeds[: res.engine_seeds.get(e, len(res.seeds))] if c.fill else res.seeds[:1]
+                seeds = res.matrix.seeds_of(e) if c.fill else res.matrix.seeds[:1]
                 out += [(name, e, s) for s in seeds]
         return out
 
@@ -261,6 +258,20 @@ def _engines(raw: dict, path: Path, where: str = "") -> tuple[str, ...]:
     if bad:
         raise ForcedStudyError(f"forced study {path}: {where}engines {bad} unknown; allowed: {list(ENGINES)}")
     return engines
+
+
+def _matrix(raw: dict, path: Path, where: str = "") -> Matrix:
+    """The block's seeds x engines (`engines`, `seeds`, `engine_seeds`)."""
+    engines = _engines(raw, path, where)
+    given = raw.get("engine_seeds") or {}
+    if not isinstance(given, dict) or any(
+        e not in engines or isinstance(n, bool) or not isinstance(n, int) or n < 1 for e, n in given.items()
+    ):
+        raise ForcedStudyError(
+            f"forced study {path}: `{where}engine_seeds` = {given!r}; allowed: a mapping of an engine of "
+            f"`{where}engines` {list(engines)} to how many of the first seeds it runs (an integer >= 1)"
+        )
+    return Matrix(engines, tuple(int(s) for s in raw.get("seeds") or [1]), dict(given))
 
 
 def _count(raw: dict, key: str, default: int, least: int, path: Path, where: str = "") -> int:
@@ -316,9 +327,7 @@ def _resonance(raw: object, path: Path) -> Resonance:
     return Resonance(
         force=_positive(raw["force"], "resonance.force", path),
         cases=cases,
-        engines=_engines(raw, path, "resonance."),
-        seeds=tuple(int(s) for s in raw.get("seeds") or [1]),
-        engine_seeds=dict(raw.get("engine_seeds") or {}),
+        matrix=_matrix(raw, path, "resonance."),
         overrides=dict(raw.get("overrides") or {}),
         empty=dict(raw["empty"]),
         cycles=_count(raw, "cycles", 16, 4, path, "resonance."),
@@ -336,8 +345,7 @@ def load_study(path: str | Path) -> ForcedStudy:
     base = path.parent / str(raw.get("base_scene", ""))
     if not base.is_file():
         raise ForcedStudyError(f"forced study {path}: base_scene {raw.get('base_scene')!r} is not a file")
-    engines = _engines(raw, path)
-    seeds = tuple(int(s) for s in raw.get("seeds") or [1])
+    matrix = _matrix(raw, path)
     cases = {}
     for f in _numbers(raw, "frequencies", path):
         for g in _numbers(raw, "gamma", path):
@@ -348,18 +356,16 @@ def load_study(path: str | Path) -> ForcedStudy:
         path=path,
         base=base,
         cases=cases,
-        engines=engines,
-        seeds=seeds,
-        engine_seeds=dict(raw.get("engine_seeds") or {}),
+        matrix=matrix,
         overrides=dict(raw.get("overrides") or {}),
         cycles=cycles,
         rows_per_cycle=rows,
         resonance=_resonance(raw["resonance"], path) if "resonance" in raw else None,
-        engine_frequencies=_engine_frequencies(raw, engines, path),
+        engine_frequencies=_engine_frequencies(raw, matrix.engines, path),
     )
-    study.scene(next(iter(cases)), seeds[0])  # a bad override is refused here, naming the field
+    study.scene(next(iter(cases)), matrix.seeds[0])  # a bad override is refused here, naming the field
     for name in list(study.resonance_cases)[:2]:  # the first frequency, with and without the fill
-        study.scene(name, seeds[0])
+        study.scene(name, matrix.seeds[0])
     return study
 
 
