@@ -7,7 +7,7 @@
 #
 # Written before the runs: every set says what it claims (`hypothesis`), what would support
 # and what would refute it (`supports`, `refutes`), and the same as machine checks (`tests`,
-# applied by studies/hypotheses.py `set_verdicts`):
+# applied by studies/hypotheses/verdicts.py `set_verdicts`):
 #   order: paper      every neighbour pair of the paper's order resolved in the paper's
 #                     direction -> supported; any resolved the other way -> refuted
 #   faster: [a, b]    T_a < T_b resolved -> supported; T_a > T_b resolved -> refuted

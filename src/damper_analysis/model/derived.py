@@ -174,9 +174,9 @@ def derived(scene: Scene) -> Derived:
         if step < crit_n:
             crit_n, limiting_n = step, f"{p.label} (normal, impact speed {vp:.3g} m/s)"
         if scene.effects.friction:
-            st = eq8_step(2 / 7 * p.m, 8 * p.G * math.sqrt(p.R * d), xi)
-            if crit_t is None or st < crit_t:
-                crit_t, limiting_t = st, f"{p.label} (tangential, impact speed {vp:.3g} m/s)"
+            step_t = eq8_step(2 / 7 * p.m, 8 * p.G * math.sqrt(p.R * d), xi)
+            if crit_t is None or step_t < crit_t:
+                crit_t, limiting_t = step_t, f"{p.label} (tangential, impact speed {vp:.3g} m/s)"
         tc = min(tc, hertz_contact_time(p, vp))
         dmax = max(dmax, d)
         r_small = p.R if "wall" in p.label else 2 * p.R

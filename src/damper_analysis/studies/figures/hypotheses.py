@@ -28,15 +28,15 @@ def hypotheses_plot(hs: HypothesisStudy, scores: pd.DataFrame, runs: pd.DataFram
     from damper_analysis.studies.hypotheses.scores import seed_table
 
     sets = list(hs.sets)
-    studies = list(dict.fromkeys(st for s in hs.sets.values() for st in s.studies))
+    studies = list(dict.fromkeys(study_name for s in hs.sets.values() for study_name in s.studies))
     fig, axes = plt.subplots(1, 1 + len(studies), figsize=(4 + 4.2 * len(studies), 0.38 * len(sets) + 3.2))
     ax = axes[0]
     grid = np.full((len(sets), len(studies)), np.nan)
     for i, name in enumerate(sets):
-        for j, st in enumerate(studies):
+        for j, study_name in enumerate(studies):
             r = scores[
                 (scores["set"] == name)
-                & (scores["study"] == st)
+                & (scores["study"] == study_name)
                 & (scores["engine"] == hs.engine)
                 & (scores["measure"] == hs.set(name).measure)
             ]
@@ -49,17 +49,21 @@ def hypotheses_plot(hs: HypothesisStudy, scores: pd.DataFrame, runs: pd.DataFram
     ax.set_title("Kendall tau vs the paper (text: p(paper's order))", fontsize=8)
     fig.colorbar(im, ax=ax, fraction=0.05)
     paper_names = {
-        st: list(next(s.studies[st] for s in hs.sets.values() if st in s.studies and s.studies[st].fit).cases)
-        for st in studies
+        study_name: list(
+            next(
+                s.studies[study_name] for s in hs.sets.values() if study_name in s.studies and s.studies[study_name].fit
+            ).cases
+        )
+        for study_name in studies
     }
-    for ax, st in zip(axes[1:], studies):
+    for ax, study_name in zip(axes[1:], studies):
         for i, name in enumerate(sets):
             s = hs.set(name)
-            if st not in s.studies:
+            if study_name not in s.studies:
                 continue
-            study = s.studies[st]
+            study = s.studies[study_name]
             col = MEASURES[s.measure]
-            g = runs[(runs["set"] == name) & (runs["study"] == st) & (runs["engine"] == hs.engine)]
+            g = runs[(runs["set"] == name) & (runs["study"] == study_name) & (runs["engine"] == hs.engine)]
             if g.empty or study.fit not in set(g["case"]):
                 continue
             t = seed_table(g, col)
@@ -69,23 +73,27 @@ def hypotheses_plot(hs: HypothesisStudy, scores: pd.DataFrame, runs: pd.DataFram
                 v = t.loc[case].to_numpy(dtype=float) / ref
                 m, se = np.nanmean(v), np.nanstd(v, ddof=1) / math.sqrt(max(np.isfinite(v).sum(), 1))
                 # a case of a sweep (ceramic_e50_mu10) in its template case's colour
-                base = next((j for j, c in enumerate(paper_names[st]) if case == c or case.startswith(c + "_")), k)
+                base = next(
+                    (j for j, c in enumerate(paper_names[study_name]) if case == c or case.startswith(c + "_")), k
+                )
                 dy = 0.6 * (k / max(len(drawn) - 1, 1) - 0.5) if len(drawn) > 4 else 0.08 * (k - 1)
                 ax.errorbar(m, i + dy, xerr=2 * se, fmt="o", ms=3, color=f"C{base % 10}")
         paper_cases = list(
             hs.set(hs.baseline or sets[0])
-            .studies.get(st, next(s.studies[st] for s in hs.sets.values() if st in s.studies))
+            .studies.get(study_name, next(s.studies[study_name] for s in hs.sets.values() if study_name in s.studies))
             .cases.values()
         )
-        fit = next(s.studies[st].fit for s in hs.sets.values() if st in s.studies)
-        p_fit = required(next(c.paper_simulated for c in paper_cases if c.name == fit), f"{st}/{fit} paper.simulated")
+        fit = next(s.studies[study_name].fit for s in hs.sets.values() if study_name in s.studies)
+        p_fit = required(
+            next(c.paper_simulated for c in paper_cases if c.name == fit), f"{study_name}/{fit} paper.simulated"
+        )
         for k, c in enumerate(paper_cases):
-            paper = required(c.paper_simulated, f"{st}/{c.name} paper.simulated")
+            paper = required(c.paper_simulated, f"{study_name}/{c.name} paper.simulated")
             ax.axvline(paper / p_fit, color=f"C{k % 10}", ls="--", lw=0.9, label=f"{c.label} (paper)")
         ax.set_yticks(range(len(sets)), sets, fontsize=7)
         ax.invert_yaxis()
         ax.set_xlabel("decay time / fit case's (headline measure)", fontsize=8)
-        ax.set_title(st, fontsize=9)
+        ax.set_title(study_name, fontsize=9)
         # below the axes: inside it would hide the last rows' points (the ceramic sweep's)
         ax.legend(fontsize=6, loc="upper center", bbox_to_anchor=(0.5, -0.14), ncol=2)
         ax.tick_params(labelsize=7)
@@ -108,7 +116,7 @@ def envelopes_plot(traces: dict, runs: pd.DataFrame, info: dict, thresholds: lis
     for ax, study in zip(axes[0], studies):
         for k, case in enumerate(info[study]["cases"]):
             color = f"C{k % 10}"
-            keys = sorted(s for (st, c, s) in traces if st == study and c == case)
+            keys = sorted(s for (study_name, c, s) in traces if study_name == study and c == case)
             for j, seed in enumerate(keys):
                 tab = traces[(study, case, seed)]
                 t, x = tab["t"].to_numpy(), tab["box_x"].to_numpy()
