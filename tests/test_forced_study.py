@@ -64,19 +64,24 @@ def test_cases_are_named_from_their_values_and_drive_at_gamma():
 @pytest.mark.parametrize(
     "change, words",
     [
-        ({"gamma": [0.5, -1]}, ["gamma", "-1", "> 0"]),
-        ({"frequencies": []}, ["frequencies", "non-empty"]),
+        ({"gamma": [0.5, -1]}, ["gamma.1", "-1", "greater than 0"]),
+        ({"frequencies": []}, ["frequencies", "at least 1 item"]),
         ({"engines": ["lammps"]}, ["lammps", "reference"]),
-        ({"cycles": 1}, ["cycles", ">= 2"]),
+        ({"cycles": 1}, ["cycles", "greater than or equal to 2"]),
         ({"overrides": {"particles.count": 0}}, ["particles", "count"]),
-        ({"gammas": [1.0]}, ["gammas", "allowed"]),
+        ({"gammas": [1.0]}, ["gammas", "not permitted"]),
         ({"engine_frequencies": {"yade": [12.0]}}, ["engine_frequencies.yade", "12.0", "frequencies"]),
-        ({"engine_seeds": {"yade": 0}}, ["engine_seeds", "'yade': 0", ">= 1"]),
-        ({"engine_seeds": {"lammps": 1}}, ["engine_seeds", "lammps", "engines"]),
+        ({"engine_seeds": {"yade": 0}}, ["engine_seeds.yade", "0", "greater than or equal to 1"]),
+        ({"engines": ["reference"], "engine_seeds": {"yade": 1}}, ["engine_seeds", "yade", "engines"]),
+        ({"frequencies": [10.0, float("inf")]}, ["frequencies.1", "inf", "finite"]),
+        ({"engine_seeds": {"lammps": 1}}, ["engine_seeds", "lammps", "reference"]),
         ({"resonance": {"force": 0.06, "frequencies": [9.0]}}, ["resonance.empty", "required"]),
-        ({"resonance": {"force": -1, "frequencies": [9.0], "empty": {}}}, ["resonance.force", "-1", "> 0"]),
-        ({"resonance": {"force": 1, "frequencies": [], "empty": {}}}, ["resonance.frequencies", "non-empty"]),
-        ({"resonance": {"force": 1, "frequencies": [9.0], "empty": {}, "cycle": 3}}, ["cycle", "allowed"]),
+        ({"resonance": {"force": -1, "frequencies": [9.0], "empty": {}}}, ["resonance.force", "-1", "greater than 0"]),
+        ({"resonance": {"force": 1, "frequencies": [], "empty": {}}}, ["resonance.frequencies", "at least 1 item"]),
+        (
+            {"resonance": {"force": 1, "frequencies": [9.0], "empty": {}, "cycle": 3}},
+            ["resonance.cycle", "not permitted"],
+        ),
     ],
 )
 def test_bad_study_input_is_refused_naming_the_field(change, words, tmp_path):

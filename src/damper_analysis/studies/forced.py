@@ -30,34 +30,27 @@ from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 from functools import cached_property
 from pathlib import Path
-from typing import Any, ClassVar
+from typing import Annotated, Any, ClassVar
 
 import numpy as np
 import pandas as pd
+from pydantic import AfterValidator, Field, model_validator
 
 from damper_analysis import GRAVITY
 from damper_analysis.engines import ENGINES
 from damper_analysis.model.derived import natural_frequency, steady_amplitude, steady_phase
 from damper_analysis.model.scene import Scene, required
-from damper_analysis.model.yamlio import load_mapping
 from damper_analysis.results.forced import amplitude_reduction
 from damper_analysis.results.metrics import read_metrics
 from damper_analysis.studies.plan import Matrix
-from damper_analysis.studies.protocol import Run, StudyProtocol
-from damper_analysis.studies.tables import SEED_KEY, case_scene, compose, value_label
+from damper_analysis.studies.protocol import Run, Spec, StudyProtocol, load_spec
+from damper_analysis.studies.tables import SEED_KEY, StudyError, case_scene, compose, value_label
 
-KEYS = {
-    "base_scene", "description", "assumptions", "engines", "seeds", "engine_seeds", "overrides",
-    "frequencies", "gamma", "cycles", "rows_per_cycle", "resonance", "engine_frequencies",
-}  # fmt: skip
-RESONANCE_KEYS = {
-    "force", "frequencies", "cycles", "rows_per_cycle", "overrides", "empty", "engines", "seeds", "engine_seeds",
-}  # fmt: skip
 RESONANCE_PREFIX = "res_"
 FORCED_METRICS = ("effective_mass", "effective_damping", "effective_mass_ratio", "energy_per_cycle", "loss_factor")
 
 
-class ForcedStudyError(ValueError):
+class ForcedStudyError(StudyError):
     """A forced study file that cannot be expanded; the message names the field."""
 
 
@@ -237,131 +230,114 @@ class ForcedStudy(StudyProtocol):
         }
 
 
-def _numbers(raw: dict, key: str, path: Path, where: str = "") -> list[float]:
-    values = raw.get(key)
-    if not isinstance(values, list) or not values:
-        raise ForcedStudyError(
-            f"forced study {path}: `{where}{key}` must be a non-empty list of numbers (got {values!r})"
-        )
-    return [_positive(v, where + key, path) for v in values]
+# -- the file's model -------------------------------------------------------------------------
+
+Positive = Annotated[float, Field(gt=0, allow_inf_nan=False)]
+Values = Annotated[list[Positive], Field(min_length=1)]
 
 
-def _positive(v: object, key: str, path: Path) -> float:
-    if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) or v <= 0:
-        raise ForcedStudyError(f"forced study {path}: `{key}` holds {v!r}; allowed: finite numbers > 0")
-    return float(v)
+def _engine(name: str) -> str:
+    if name not in ENGINES:
+        raise ValueError(f"{name!r} is not an engine; allowed: {', '.join(ENGINES)}")
+    return name
 
 
-def _engines(raw: dict, path: Path, where: str = "") -> tuple[str, ...]:
-    engines = tuple(raw.get("engines") or ENGINES)
-    bad = [e for e in engines if e not in ENGINES]
-    if bad:
-        raise ForcedStudyError(f"forced study {path}: {where}engines {bad} unknown; allowed: {list(ENGINES)}")
-    return engines
+Engine = Annotated[str, AfterValidator(_engine)]
 
 
-def _matrix(raw: dict, path: Path, where: str = "") -> Matrix:
-    """The block's seeds x engines (`engines`, `seeds`, `engine_seeds`)."""
-    engines = _engines(raw, path, where)
-    given = raw.get("engine_seeds") or {}
-    if not isinstance(given, dict) or any(
-        e not in engines or isinstance(n, bool) or not isinstance(n, int) or n < 1 for e, n in given.items()
-    ):
-        raise ForcedStudyError(
-            f"forced study {path}: `{where}engine_seeds` = {given!r}; allowed: a mapping of an engine of "
-            f"`{where}engines` {list(engines)} to how many of the first seeds it runs (an integer >= 1)"
-        )
-    return Matrix(engines, tuple(int(s) for s in raw.get("seeds") or [1]), dict(given))
+class SeedsSpec(Spec):
+    """A block's seeds x engines: `engines` (default every engine), `seeds` (default [1]),
+    `engine_seeds` (an engine on its first n seeds only)."""
 
+    engines: list[Engine] | None = None
+    seeds: list[Annotated[int, Field(ge=0)]] = Field(default_factory=lambda: [1], min_length=1)
+    engine_seeds: dict[Engine, Annotated[int, Field(ge=1)]] = Field(default_factory=dict)
 
-def _count(raw: dict, key: str, default: int, least: int, path: Path, where: str = "") -> int:
-    v = raw.get(key, default)
-    if isinstance(v, bool) or not isinstance(v, int) or v < least:
-        raise ForcedStudyError(f"forced study {path}: `{where}{key}` = {v!r}; allowed: an integer >= {least}")
-    return int(v)
-
-
-def _engine_frequencies(raw: dict, engines: tuple[str, ...], path: Path) -> dict[str, list[float]]:
-    """`engine_frequencies: {engine: [f, ...]}`: an engine run at some of the study's
-    frequencies only; ForcedStudyError naming the engine or frequency that is not the study's."""
-    given = raw.get("engine_frequencies") or {}
-    if not isinstance(given, dict):
-        raise ForcedStudyError(f"forced study {path}: `engine_frequencies` must map engines to lists of frequencies")
-    study = _numbers(raw, "frequencies", path)
-    out = {}
-    for engine in given:
-        if engine not in engines:
-            raise ForcedStudyError(
-                f"forced study {path}: `engine_frequencies` names {engine!r}, not an engine of the study {list(engines)}"
-            )
-        fs = _numbers(given, engine, path, "engine_frequencies.")
-        bad = [f for f in fs if f not in study]
+    @model_validator(mode="after")
+    def _seeded_engines_run(self) -> SeedsSpec:
+        bad = sorted(set(self.engine_seeds) - set(self.matrix.engines))
         if bad:
-            raise ForcedStudyError(
-                f"forced study {path}: `engine_frequencies.{engine}` holds {bad}, not among the study's frequencies {study}"
-            )
-        out[engine] = fs
-    return out
+            raise ValueError(f"engine_seeds names {bad}, not among the block's engines {list(self.matrix.engines)}")
+        return self
+
+    @property
+    def matrix(self) -> Matrix:
+        return Matrix(tuple(self.engines or ENGINES), tuple(self.seeds), dict(self.engine_seeds))
 
 
-def _resonance(raw: object, path: Path) -> Resonance:
-    """The `resonance:` block; ForcedStudyError naming `resonance.<key>` for bad input."""
-    if not isinstance(raw, dict):
-        raise ForcedStudyError(f"forced study {path}: `resonance` must be a mapping (got {raw!r})")
-    unknown = sorted(set(raw) - RESONANCE_KEYS)
-    if unknown:
-        raise ForcedStudyError(
-            f"forced study {path}: unknown keys {unknown} in `resonance`; allowed: {sorted(RESONANCE_KEYS)}"
-        )
-    for key in ("force", "frequencies", "empty"):
-        if key not in raw:
-            raise ForcedStudyError(f"forced study {path}: `resonance.{key}` is required")
-    for key in ("overrides", "empty"):
-        if not isinstance(raw.get(key) or {}, dict):
-            raise ForcedStudyError(f"forced study {path}: `resonance.{key}` must be a mapping of scene overrides")
-    cases = {}
-    for f in _numbers(raw, "frequencies", path, "resonance."):
-        for fill in (True, False):
-            c = ResonanceCase(f, fill)
-            cases[c.name] = c
+class ResonanceSpec(SeedsSpec):
+    """The `resonance:` block (the module docstring)."""
+
+    force: Positive
+    frequencies: Values
+    cycles: Annotated[int, Field(ge=4)] = 16
+    rows_per_cycle: Annotated[int, Field(ge=8)] = 50
+    overrides: dict = Field(default_factory=dict)
+    empty: dict
+
+
+class ForcedSpec(SeedsSpec):
+    """config/studies/forced.yaml (its header says what each key is)."""
+
+    base_scene: str
+    description: str = ""
+    assumptions: dict[str, str] = Field(default_factory=dict)
+    overrides: dict = Field(default_factory=dict)
+    frequencies: Values
+    gamma: Values
+    cycles: Annotated[int, Field(ge=2)] = 8
+    rows_per_cycle: Annotated[int, Field(ge=8)] = 100
+    resonance: ResonanceSpec | None = None
+    engine_frequencies: dict[str, Values] = Field(default_factory=dict)  # engine -> some of `frequencies`
+
+    @model_validator(mode="after")
+    def _engine_frequencies_are_the_study_s(self) -> ForcedSpec:
+        for engine, fs in self.engine_frequencies.items():
+            if engine not in self.matrix.engines:
+                raise ValueError(
+                    f"engine_frequencies names {engine!r}, not an engine of the study {list(self.matrix.engines)}"
+                )
+            bad = [f for f in fs if f not in self.frequencies]
+            if bad:
+                raise ValueError(
+                    f"engine_frequencies.{engine} holds {bad}, not among the study's frequencies {self.frequencies}"
+                )
+        return self
+
+
+def _resonance(spec: ResonanceSpec) -> Resonance:
+    cases = {c.name: c for f in spec.frequencies for c in (ResonanceCase(f, True), ResonanceCase(f, False))}
     return Resonance(
-        force=_positive(raw["force"], "resonance.force", path),
+        force=spec.force,
         cases=cases,
-        matrix=_matrix(raw, path, "resonance."),
-        overrides=dict(raw.get("overrides") or {}),
-        empty=dict(raw["empty"]),
-        cycles=_count(raw, "cycles", 16, 4, path, "resonance."),
-        rows_per_cycle=_count(raw, "rows_per_cycle", 50, 8, path, "resonance."),
+        matrix=spec.matrix,
+        overrides=dict(spec.overrides),
+        empty=dict(spec.empty),
+        cycles=spec.cycles,
+        rows_per_cycle=spec.rows_per_cycle,
     )
 
 
 def load_study(path: str | Path) -> ForcedStudy:
-    """Read a forced study file; ForcedStudyError naming the field for bad input."""
+    """A forced study file, validated (ForcedSpec through the strict loader); a StudyError
+    naming the field for bad input, a bad override refused when its first scene is made."""
     path = Path(path)
-    raw = load_mapping(path, "forced study", ForcedStudyError)
-    unknown = sorted(set(raw) - KEYS)
-    if unknown:
-        raise ForcedStudyError(f"forced study {path}: unknown keys {unknown}; allowed: {sorted(KEYS)}")
-    base = path.parent / str(raw.get("base_scene", ""))
+    spec = load_spec(path, ForcedSpec, "forced study")
+    base = path.parent / spec.base_scene
     if not base.is_file():
-        raise ForcedStudyError(f"forced study {path}: base_scene {raw.get('base_scene')!r} is not a file")
-    matrix = _matrix(raw, path)
-    cases = {}
-    for f in _numbers(raw, "frequencies", path):
-        for g in _numbers(raw, "gamma", path):
-            c = ForcedCase(f, g)
-            cases[c.name] = c
-    cycles, rows = _count(raw, "cycles", 8, 2, path), _count(raw, "rows_per_cycle", 100, 8, path)
+        raise ForcedStudyError(f"forced study {path}: base_scene {spec.base_scene!r} is not a file")
+    cases = {c.name: c for f in spec.frequencies for c in (ForcedCase(f, g) for g in spec.gamma)}
+    matrix = spec.matrix
     study = ForcedStudy(
         path=path,
         base=base,
         cases=cases,
         matrix=matrix,
-        overrides=dict(raw.get("overrides") or {}),
-        cycles=cycles,
-        rows_per_cycle=rows,
-        resonance=_resonance(raw["resonance"], path) if "resonance" in raw else None,
-        engine_frequencies=_engine_frequencies(raw, matrix.engines, path),
+        overrides=dict(spec.overrides),
+        cycles=spec.cycles,
+        rows_per_cycle=spec.rows_per_cycle,
+        resonance=_resonance(spec.resonance) if spec.resonance else None,
+        engine_frequencies={e: list(fs) for e, fs in spec.engine_frequencies.items()},
     )
     study.scene(next(iter(cases)), matrix.seeds[0])  # a bad override is refused here, naming the field
     for name in list(study.resonance_cases)[:2]:  # the first frequency, with and without the fill

@@ -4,8 +4,7 @@ A study is
 - a *spec*: its file (config/studies/<study>.yaml), read by the strict YAML loader (a key
   given twice is an error) and validated by a pydantic model (`Spec`, `load_spec`: a key
   it does not know, a wrong type or a value out of range is an error naming the field,
-  before any engine starts; the forced study still checks its file by hand, through the
-  strict loader);
+  before any engine starts);
 - the *runs* it plans (`Run`): each a base scene and the overrides that make its scene, on
   one engine, at one packing seed, in a run folder named by its keys; the pipeline resolves
   each scene once (a rule derived from `resolve_scene`) and runs it with the one run rule
@@ -60,8 +59,11 @@ def validate_spec(data: Any, model: type[S], path: str | Path, what: str = "stud
     try:
         return model.model_validate(data)
     except ValidationError as err:
+        # a field's error shows the value; a check across fields (top level) names its values itself
         lines = [
-            f"  {'.'.join(str(p) for p in e['loc']) or '(top level)'}: {e['msg']} (got {e.get('input')!r})"
+            f"  {'.'.join(str(p) for p in e['loc'])}: {e['msg']} (got {e.get('input')!r})"
+            if e["loc"]
+            else f"  (top level): {e['msg']}"
             for e in err.errors()
         ]
         raise StudyError(f"invalid {what} {path}:\n" + "\n".join(lines)) from None
