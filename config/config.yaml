@@ -120,23 +120,54 @@ verification:
     gross_tolerance: 0.01             # relative, against the formulas (docs/results/agreement/)
     partial_tolerance: 0.02           # relative, engine against the reference (docs/results/agreement/)
 
-# What accuracy costs in time (target `accuracy`, docs/results/accuracy/): the baseline scene over time
-# steps and contact softening, on every engine, repeated over seeds (the noise floor).
+# What accuracy costs in time (target `accuracy`): the baseline scene over time steps and
+# contact softening, on every engine; each measure's error at every setting from all its
+# engine's runs (studies/accuracy_pooled.py), the step's order from one bed run at every
+# setting (studies/accuracy_deterministic.py). docs/results/accuracy/README.md: the tables.
 accuracy:
-  # Not part of `rule all` (docs/results/cost/): the study characterises the method (error against CPU
-  # time per setting), not the damper, and its stiff-contact YADE runs were 2/3 of the
-  # default run's CPU. Its own target: `snakemake --profile profiles/default accuracy`;
-  # its measured tables are in docs/results/accuracy/. `enabled: true` puts it back in `all`.
+  # Not part of `rule all`: the study characterises the method (error against CPU time per
+  # setting), not the damper. Its own target: `snakemake --profile profiles/default
+  # accuracy`. `enabled: true` puts it back in `all`.
   enabled: false
   study: config/studies/accuracy.yaml
   converged: timestep/f010    # the finest setting: every error is measured against it
   paper_case: timestep/paper_dt
-  default_case: softening/E0p1_f020   # the `overrides` above: is it on the Pareto front?
+  default_case: softening/E0p1_f020   # the `overrides` above
   engines: [reference, liggghts, yade]
-  seeds: [1, 2, 3]
-  engine_seeds:
-    yade: 2          # YADE costs ~3x the reference per step; two seeds still give a spread
-  targets: [0.01, 0.05]
+  # Seeds per setting: the pooled regression's interval at a setting shrinks as
+  # 1/sqrt(seeds x settings) where the model holds; the counts and what they resolved are
+  # in docs/results/accuracy/README.md ("Seeds and CPU").
+  seeds: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12]
+  engine_seeds: {liggghts: 8, yade: 3}
+  # An engine that runs only some settings (YADE: 8-30x the reference's CPU per run): the
+  # default, the converged setting and two between.
+  engine_cases:
+    yade: [timestep/f010, timestep/f020, timestep/f050, softening/E0p1_f020]
+  targets: [0.01, 0.02, 0.05]
+  # The measures judged (metrics.json keys; studies/accuracy_pooled.py MEASURES)
+  measures: [e_diss_3periods, decay_time, fit_decay_time, active_rate, tail_rate]
+  # The deterministic comparison: per seed one bed, settled once (reference, converged
+  # setting), every setting started from it at rest, its step made to divide the output
+  # interval; each run against the engine's finest step.
+  deterministic:
+    seeds: [1, 2]
+    engine_seeds: {yade: 1}
+    duration: 0.35            # s: 3 box periods (0.31 s), and past the runs' parting
+    output_interval: 1.0e-4   # s: rows at the same times for every step
+    # The runs have parted when their box displacements differ by 0.1 % of the release
+    # amplitude (5 um): from there on the difference is chaos, whatever the step.
+    parting: 1.0e-3
+    times: [0.001, 0.01, 0.1]   # s after release: each setting's error, and its order fitted
+    # Stiff step fractions below the converged one, run only here; the smallest is each
+    # engine's yardstick.
+    finer: {reference: [0.0125, 0.025, 0.05], liggghts: [0.025, 0.05], yade: [0.05]}
+    # Engine-option variants run at the default setting beside its run with the engine's
+    # defaults, each against the first: YADE's mid-step samples of its dissipation tallies
+    # in the first 3 box periods (engines/yade/steps.py; default every 3 steps).
+    variants:
+      yade:
+        mid1: {midstep_release_every: 1}
+        mid10: {midstep_release_every: 10}
 
 # Hard cases that must stay numerically stable (target `stability`, not in `rule all`).
 stability:

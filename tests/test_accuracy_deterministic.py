@@ -19,9 +19,11 @@ from damper_analysis.studies.accuracy_deterministic import (
     bed_positions,
     bed_scene,
     comparison,
+    deterministic_study,
     exact_step,
     separated,
 )
+from damper_analysis.studies.tables import StudyError
 
 ROW = 1e-4  # s between rows: the steps are made to divide it
 DURATION = 1e-3  # s: inside the step horizon (the errors stay ordered by the step ~2 ms)
@@ -108,3 +110,55 @@ def test_comparison_recovers_a_known_order_and_horizon(order):
     assert err["f0.0125"] == 0.0
     assert err["f0.4"] == pytest.approx(1e-3 * (0.4**order - 0.0125**order) * 0.01 / 0.005, rel=1e-9)
     assert table["parting_time"].isna().all()  # never 1 x A0 apart
+
+
+BLOCK = {
+    "seeds": [1, 2],
+    "engine_seeds": {"yade": 1},
+    "duration": 0.01,
+    "output_interval": 1e-4,
+    "parting": 1e-3,
+    "times": [0.001],
+    "finer": {"reference": [0.025, 0.05], "yade": [0.05]},
+    "variants": {"yade": {"mid1": {"midstep_release_every": 1}}},
+}
+
+
+def test_the_plan_runs_every_setting_and_the_variants_at_the_default():
+    cases = {
+        "reference": [("timestep", "f010"), ("softening", "E0p1_f020")],
+        "yade": [("timestep", "f010"), ("softening", "E0p1_f020")],
+    }
+    study = deterministic_study(
+        BLOCK, SCENES / "baseline.yaml", cases, ("timestep", "f010"), ("softening", "E0p1_f020")
+    )
+    keys = [tuple(r.keys[k] for k in study.KEYS) for r in study.planned_runs(["reference", "yade"])]
+    assert len(keys) == len(set(keys))
+    ref = {k for k in keys if k[2] == "reference"}
+    assert ref == {
+        (a, b, "reference", "default", s)
+        for a, b in [*cases["reference"], ("finer", "f0p025"), ("finer", "f0p05")]
+        for s in (1, 2)
+    }
+    yade = {k for k in keys if k[2] == "yade"}
+    assert ("softening", "E0p1_f020", "yade", "mid1", 1) in yade and all(k[4] == 1 for k in yade)
+    assert len(yade) == 3 + 1  # three settings on one seed, and the variant at the default
+    assert study.source("finer", "f0p05") == ("timestep", "f010", {"numerics.timestep_fraction": 0.05})
+
+
+@pytest.mark.parametrize(
+    ("change", "field"),
+    [
+        ({"duration": 0.01005}, "whole number of output intervals"),
+        ({"times": [0.02]}, "past the duration"),
+        ({"parting": 1.5}, "parting"),
+        ({"finer": {"lammps": [0.05]}}, "not engines"),
+        ({"variants": {"yade": {"default": {}}}}, "the engine's own options"),
+        ({"seeds": []}, "seeds"),
+    ],
+)
+def test_a_bad_deterministic_block_is_refused_naming_the_field(change, field):
+    with pytest.raises(StudyError, match=field):
+        deterministic_study(
+            {**BLOCK, **change}, SCENES / "baseline.yaml", {"reference": []}, ("timestep", "f010"), None
+        )

@@ -80,3 +80,14 @@ def test_one_setting_for_every_engine():
     common = common_setting(recs, settings, [0.01, 0.05])
     assert common["0.01"]["setting"] == "timestep/f020"
     assert common["0.01"]["seconds_all_engines"] == pytest.approx(2 * 10.0)
+
+
+def test_an_order_the_runs_cannot_identify_falls_back_to_first_order():
+    # the error is all at the coarsest step (a power far above any bound): the fitted order
+    # runs to its bound, where the model would call every finer step exact
+    r = runs(a=0.0, b=0.0, noise=0.0005)
+    coarse = r["fraction"] == 0.9
+    r.loc[coarse, ["decay_time", "e_diss_3periods"]] *= 1.05
+    _, _, fits = study_tables(r, ("timestep", "f010"), {}, [0.01])
+    assert fits["reference/decay_time"]["order"] == 1.0
+    assert fits["reference/decay_time"]["order_from"].startswith("assumed first order")

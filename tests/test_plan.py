@@ -53,7 +53,7 @@ def test_every_engine_run_is_the_one_run_rule():
     ]
     assert scripts == ["run.smk"]
     derived = {m for text in rules.values() for m in re.findall(r"^use rule run_case as (\w+) with:", text, re.M)}
-    assert derived == {"run_verification", "run_stability_case", "hyp_run_case", "forced_run_case"}
+    assert derived == {"run_verification", "run_stability_case", "hyp_run_case", "forced_run_case", "run_accuracy_bed"}
     resolved = {m for text in rules.values() for m in re.findall(r"^use rule resolve_scene as (\w+) with:", text, re.M)}
     assert resolved == {"resolve_verification", "resolve_stability_case", "hyp_resolve_scene", "resolve_forced_case"}
     assert not (ROOT / "workflow" / "scripts" / "stability_run.py").exists()
@@ -64,3 +64,17 @@ def test_matrix_under_a_seed_plan_gives_each_case_its_own_seeds():
     m = plan.Matrix(("reference", "yade"), (1, 2, 3), {"yade": 1}, {"b": (4, 5)})
     assert m.seeds_of("reference", "a") == (1, 2, 3) and m.seeds_of("reference", "b") == (4, 5)
     assert m.runs(["b"]) == [("b", "reference", 4), ("b", "reference", 5), ("b", "yade", 4)]
+
+
+def test_matrix_runs_an_engine_on_its_engine_cases_only():
+    # accuracy.engine_cases names study/case; a study's matrix keeps its own cases
+    block = {"seeds": [1, 2], "engine_cases": {"yade": ["timestep/f010", "softening/E0p1_f020"]}}
+    m = plan.Matrix.of(["reference", "yade"], block, "timestep")
+    assert m.runs(["f010", "f050"]) == [
+        ("f010", "reference", 1), ("f010", "reference", 2), ("f010", "yade", 1), ("f010", "yade", 2),
+        ("f050", "reference", 1), ("f050", "reference", 2),
+    ]  # fmt: skip
+    assert plan.Matrix.of(["yade"], block, "softening").runs(["E0p1_f020", "E0p1_f050"]) == [
+        ("E0p1_f020", "yade", 1),
+        ("E0p1_f020", "yade", 2),
+    ]

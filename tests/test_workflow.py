@@ -60,6 +60,7 @@ def test_dry_run_plans_every_case_of_the_default_config(default_plan):
     assert acc["enabled"] is False and planned == paper
     acc_table = study_table(REPO / acc["study"])
     acc_seeds = {e: acc["seeds"][: (acc.get("engine_seeds") or {}).get(e, len(acc["seeds"]))] for e in acc["engines"]}
+    only = acc.get("engine_cases") or {}
     assert {
         (j["study"], j["case"], j["engine"], j["seed"]) for j in planned_jobs(default_plan["targets"], "run_case")
     } == {
@@ -67,8 +68,21 @@ def test_dry_run_plans_every_case_of_the_default_config(default_plan):
         for s, st in acc_table.studies.items()
         for c in st.cases
         for e in acc["engines"]
+        if e not in only or f"{s}/{c}" in only[e]
         for seed in acc_seeds[e]
     }
+    # YADE at the default, the converged setting and two between at least
+    yade = only.get("yade") or [f"{s}/{c}" for s, st in acc_table.studies.items() for c in st.cases]
+    assert {acc["default_case"], acc["converged"]} <= set(yade) and len(yade) >= 4
+    # the deterministic comparison: every setting of an engine from one bed per seed, and
+    # YADE's mid-step sampling variants at the default setting
+    det = {
+        (j["dstudy"], j["dcase"], j["engine"], j["variant"])
+        for j in planned_jobs(default_plan["targets"], "run_accuracy_bed")
+    }
+    default = tuple(acc["default_case"].split("/"))
+    assert {(*default, "yade", v) for v in acc["deterministic"]["variants"]["yade"]} <= det
+    assert ("finer", "f0p0125", "reference", "default") in det
     fractions = {c.overrides["numerics"].get("timestep_fraction") for c in acc_table.studies["timestep"].cases.values()}
     assert len(fractions - {None}) >= 6 and max(fractions - {None}) >= 0.9
     assert {c.overrides.get("stiffness_scale") for c in acc_table.studies["softening"].cases.values()} == {0.1, 0.01}
@@ -248,15 +262,25 @@ def test_tiny_pipeline_accuracy_table_and_recommendation(tiny):
         "decay_time_noise_floor",
     ]:
         assert table[col].map(math.isfinite).all(), col
-    rec = yaml.safe_load((tiny / "results" / "accuracy" / "recommended.yaml").read_text())["recommended"]
+    # The pooled errors: zero at the converged setting, a labelled interval everywhere, and a
+    # setting recommended as holding a target only if its 90 % bound lies inside it.
+    pooled = pd.read_csv(tiny / "results" / "accuracy" / "settings.csv")
+    assert (pooled.loc[pooled["converged"], "error"] == 0).all()
+    assert pooled["interval"].str.contains(r"95 % regression t-CI \[.*\], n = \d+").all()
+    rec = yaml.safe_load((tiny / "results" / "accuracy" / "recommended.yaml").read_text())
     for engine in cfg["engines"]:
-        for target in cfg["targets"]:
-            r = rec[engine][f"{target:g}"]
-            row = table[(table["study"] == r["study"]) & (table["case"] == r["case"]) & (table["engine"] == engine)]
-            assert len(row) == 1
-            if r["resolved"]:
-                assert r["error_bound"] <= target
-    assert (tiny / "results" / "plots" / "accuracy.png").stat().st_size > 10_000
+        for measure, picks in rec["recommended"][engine].items():
+            assert [p["target"] for p in picks] == sorted(cfg["targets"], reverse=True)
+            for p in picks:
+                if p["setting"] and p["resolved"]:
+                    assert p["bound"] <= p["target"], (measure, p)
+    assert rec["runs"]["reference"]["cpu_hours"] > 0
+    # the deterministic comparison gave the pooled model its order
+    det = pd.read_csv(tiny / "results" / "accuracy" / "deterministic.csv")
+    assert det["finest"].sum() == 1 and (det.loc[det["finest"], "fraction"] < 0.03).all()
+    assert math.isfinite(rec["orders"]["reference"])
+    for name in ("accuracy.png", "accuracy_rates.png", "accuracy_deterministic.png"):
+        assert (tiny / "results" / "plots" / name).stat().st_size > 10_000
 
 
 def _mini(work: Path, cases: dict, engines=("reference",)) -> Path:

@@ -41,6 +41,13 @@ accuracy:
   engines: [reference]
   seeds: [1, 2]
   targets: [0.01, 0.05]
+  deterministic:
+    seeds: [1]
+    duration: 0.01
+    output_interval: 0.0002
+    parting: 1.0e-3
+    times: [0.002]
+    finer: {reference: [0.025, 0.05]}
 hypotheses:
   study: .test/config/studies/hypotheses.yaml
 # Forced response (target `forced`, docs/results/forced/; not part of `rule all`): the fill's effective

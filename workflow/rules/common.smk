@@ -106,7 +106,7 @@ OBL = VER.get("oblique") if VER["enabled"] else None
 OCASES = plan.oblique_cases(OBL)
 # The seeds x engines of the paper's studies and of the accuracy study (its own block)
 MATRIX = plan.Matrix(tuple(ENGINES), tuple(SEEDS), dict(config.get("engine_seeds") or {}))
-ACC_MATRIX = plan.Matrix.of(ACC_ENGINES, ACC) if ACC.get("seeds") else None
+ACC_MATRICES = {s: plan.Matrix.of(ACC_ENGINES, ACC, s) for s in ACC_STUDIES} if ACC.get("seeds") else {}
 
 
 def oblique_overrides(vcase):
@@ -127,9 +127,12 @@ def case_checks():
         if not engines:
             continue
         for cname, case in study.cases.items():
-            seed = seeds_of(engines[0], sname, cname)[0]
+            runs_it = tuple(e for e in engines if seeds_of(e, sname, cname))  # accuracy.engine_cases
+            if not runs_it:
+                continue
+            seed = seeds_of(runs_it[0], sname, cname)[0]
             overrides = study_tables.case_overrides(case, seed, extra, fitted)
-            yield plan.CaseCheck(f"study {sname!r}, case {cname!r}", study.base, overrides, tuple(engines))
+            yield plan.CaseCheck(f"study {sname!r}, case {cname!r}", study.base, overrides, runs_it)
     for vcase in [*VCASES, *OCASES]:
         label = f"verification case {vcase}"
         yield plan.CaseCheck(label, locate(VER["scene"]), verification_overrides(vcase), tuple(ENGINES))
@@ -151,7 +154,7 @@ SCENE = "results/scenes/{study}/{case}/seed{seed}.yaml"
 def matrix_of(study):
     """The seeds x engines a study runs on (plan.Matrix; a case's own seeds under a seed plan)."""
     if study in ACC_STUDIES:
-        return ACC_MATRIX
+        return ACC_MATRICES.get(study)
     if SEED_PLAN is None or study not in STUDIES:
         return MATRIX
     return dataclasses.replace(MATRIX, case_seeds={c: tuple(SEED_PLAN[(study, c)]) for c in STUDIES[study].cases})
@@ -203,6 +206,18 @@ def accuracy_benchmarks():
     """The benchmark file (CPU and wall-clock) of every run of the accuracy study."""
     pattern = rules.run_case.benchmark
     return [pattern.format(study=s, case=c, engine=e, seed=seed) for s in ACC_STUDIES for c, e, seed in run_keys(s)]
+
+
+def det_scene_source(wildcards):
+    """The resolved scene of a deterministic setting's source case at the seed (DET:
+    accuracy.smk's plan of the comparison)."""
+    study, case, _ = DET.source(wildcards.dstudy, wildcards.dcase)
+    return SCENE.format(study=study, case=case, seed=wildcards.seed)
+
+
+def det_options(wildcards):
+    """A deterministic run's engine options: the pipeline's, then its variant's."""
+    return {**engine_options(wildcards), **DET.variants(wildcards.engine).get(wildcards.variant, {})}
 
 
 def verification_runs(output):
@@ -315,7 +330,7 @@ def final_outputs():
     if OCASES:
         out += [*rules.oblique_table.output]
     if ACC.get("enabled"):
-        out += [*rules.accuracy_table.output]
+        out += [*rules.accuracy_table.output, *(rules.accuracy_deterministic.output if DET else [])]
     return out
 
 

@@ -186,7 +186,7 @@ properties:
       default_case:
         type: [string, "null"]
         pattern: "^[A-Za-z0-9_]+/[A-Za-z0-9_]+$"
-        description: study/case of the pipeline's default setting (is it on the Pareto front? results/accuracy/measures.csv)
+        description: study/case of the pipeline's default setting (is it on the Pareto front? results/accuracy/settings.csv, on_front)
       engines:
         type: array
         items: {type: string, enum: [reference, liggghts, yade]}
@@ -198,11 +198,58 @@ properties:
       engine_seeds:
         type: object
         additionalProperties: {type: integer, minimum: 2}
+      engine_cases:
+        type: object
+        description: per engine, the only study/case settings it runs (default every one)
+        additionalProperties:
+          type: array
+          minItems: 2
+          items: {type: string, pattern: "^[A-Za-z0-9_]+/[A-Za-z0-9_]+$"}
       targets:
         type: array
         description: accuracies (relative error) to recommend the cheapest setting for
         items: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
         minItems: 1
+      measures:
+        type: array
+        description: the metrics whose errors are judged (studies/accuracy_pooled.py MEASURES)
+        items: {type: string, enum: [e_diss_3periods, decay_time, fit_decay_time, active_rate, tail_rate]}
+        minItems: 1
+      deterministic:
+        type: object
+        additionalProperties: false
+        description: every setting from one released bed per seed, against the engine's finest step
+        properties:
+          seeds:
+            type: array
+            items: {type: integer, minimum: 0}
+            minItems: 1
+          engine_seeds:
+            type: object
+            additionalProperties: {type: integer, minimum: 1}
+          duration: {type: number, exclusiveMinimum: 0, description: s after release}
+          output_interval: {type: number, exclusiveMinimum: 0, description: s between rows}
+          parting: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, description: box difference / release amplitude at which runs have parted}
+          times:
+            type: array
+            items: {type: number, exclusiveMinimum: 0}
+            minItems: 1
+          finer:
+            type: object
+            description: per engine, stiff step fractions below the converged one run only here
+            additionalProperties:
+              type: array
+              minItems: 1
+              items: {type: number, exclusiveMinimum: 0, maximum: 1}
+          variants:
+            type: object
+            description: per engine, named engine-option sets run at the default setting (the first is their yardstick)
+            additionalProperties:
+              type: object
+              minProperties: 2
+              propertyNames: {pattern: "^[A-Za-z0-9_]+$"}
+              additionalProperties: {type: object}
+        required: [seeds, duration, output_interval, parting, times, finer]
     required: [enabled]
     if: {properties: {enabled: {const: true}}}
     then: {required: [enabled, study, converged, engines, seeds, targets]}

@@ -25,11 +25,14 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from collections.abc import Mapping
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
+from pathlib import Path
+from typing import Annotated, Any, ClassVar
 
 import numpy as np
 import pandas as pd
+from pydantic import Field, model_validator
 
 from damper_analysis.model.derived import stable_derived
 from damper_analysis.model.overrides import override
@@ -38,6 +41,8 @@ from damper_analysis.results.divergence import Difference, difference
 from damper_analysis.results.metrics import period
 from damper_analysis.results.regression import power_law
 from damper_analysis.results.trace import Trace
+from damper_analysis.studies.protocol import Run, Spec, StudyProtocol, validate_spec
+from damper_analysis.studies.tables import StudyError
 
 # The gap (m) the separated bed leaves between spheres, and between a sphere and a wall:
 # far above the scene's touch tolerance (1e-9 of a diameter), far below a contact's
@@ -325,3 +330,113 @@ def deterministic_tables(
                 variants.append(variant_comparison(named, order[0]).assign(engine=engine, seed=seed))
     table = pd.concat(tables, ignore_index=True)
     return table, (pd.concat(variants, ignore_index=True) if variants else pd.DataFrame()), summaries, curves
+
+
+# The plan ----------------------------------------------------------------------------------
+Positive = Annotated[float, Field(gt=0)]
+FINER = "finer"  # the `dstudy` of the stiff steps below the converged one, run only here
+DEFAULT = "default"  # the variant of a run with the engine's own options
+
+
+class DeterministicSpec(Spec):
+    """config accuracy.deterministic (config/config.yaml says what each key is), SI units."""
+
+    seeds: list[int] = Field(min_length=1)
+    engine_seeds: dict[str, Annotated[int, Field(ge=1)]] = Field(default_factory=dict)
+    duration: Positive
+    output_interval: Positive
+    parting: Annotated[float, Field(gt=0, lt=1)]
+    times: list[Positive] = Field(min_length=1)
+    finer: dict[str, list[Annotated[float, Field(gt=0, le=1)]]]
+    variants: dict[str, dict[str, dict[str, Any]]] = Field(default_factory=dict)
+
+    @model_validator(mode="after")
+    def _rows_and_times(self) -> DeterministicSpec:
+        rows = self.duration / self.output_interval
+        if not math.isclose(rows, round(rows), rel_tol=1e-9):
+            raise ValueError(f"duration {self.duration} s is not a whole number of output intervals")
+        late = [t for t in self.times if t > self.duration]
+        if late:
+            raise ValueError(f"times {late} lie past the duration {self.duration} s")
+        for engine, named in self.variants.items():
+            if DEFAULT in named:
+                raise ValueError(f"variants.{engine}: {DEFAULT!r} names the run with the engine's own options")
+        return self
+
+
+def step_name(fraction: float) -> str:
+    """The case name of a finer step: 0.0125 -> f0p0125."""
+    text = f"{fraction:g}".replace(".", "p")
+    return f"f{text}"
+
+
+@dataclass(frozen=True)
+class DeterministicStudy(StudyProtocol):
+    """The deterministic comparison as a study (studies/protocol.py): per engine its
+    settings (the accuracy cases it runs, and the finer steps), each with the engine's own
+    options and, at the default setting, each option variant; on the first
+    `engine_seeds[engine]` of the seeds. A run's keys are (dstudy, dcase, engine, variant,
+    seed); its scene is its source case's resolved scene at that seed, with the setting's
+    overrides (`source`), started from the seed's bed (`bed_scene`)."""
+
+    spec: DeterministicSpec
+    base: Path  # the accuracy study's base scene
+    cases: Mapping[str, tuple[tuple[str, str], ...]]  # per engine, the (study, case) it runs
+    converged: tuple[str, str]
+    default_case: tuple[str, str] | None = None
+    figures: ClassVar[str] = "damper_analysis.studies.figures.accuracy"
+    KEYS: ClassVar[tuple[str, ...]] = ("dstudy", "dcase", "engine", "variant", "seed")
+
+    def settings(self, engine: str) -> dict[tuple[str, str], tuple[str, str, dict]]:
+        """{(dstudy, dcase): (source study, source case, overrides)} of an engine."""
+        out: dict[tuple[str, str], tuple[str, str, dict]] = {k: (*k, {}) for k in self.cases.get(engine, ())}
+        for f in self.spec.finer.get(engine, []):
+            out[(FINER, step_name(f))] = (*self.converged, {"numerics.timestep_fraction": float(f)})
+        return out
+
+    def variants(self, engine: str) -> dict[str, dict]:
+        """{variant: engine options} run at the default setting beside its `default` run."""
+        return dict(self.spec.variants.get(engine, {}))
+
+    def seeds(self, engine: str) -> list[int]:
+        n = self.spec.engine_seeds.get(engine)
+        return list(self.spec.seeds[:n] if n else self.spec.seeds)
+
+    def source(self, dstudy: str, dcase: str) -> tuple[str, str, dict]:
+        """(source study, source case, overrides) of a setting (the same scene on every
+        engine that runs it)."""
+        for engine in self.cases:
+            if (dstudy, dcase) in self.settings(engine):
+                return self.settings(engine)[(dstudy, dcase)]
+        raise ValueError(f"{dstudy}/{dcase} is no deterministic setting of any engine")
+
+    def planned_runs(self, engines: Iterable[str]) -> list[Run]:
+        runs = []
+        for e in engines:
+            for (ds, dc), (ss, sc, overrides) in self.settings(e).items():
+                named = [DEFAULT, *self.variants(e)] if (ds, dc) == self.default_case else [DEFAULT]
+                for v in named:
+                    for seed in self.seeds(e):
+                        keys = {"dstudy": ds, "dcase": dc, "engine": e, "variant": v, "seed": seed, "source": (ss, sc)}
+                        runs.append(Run(keys, self.base, overrides))
+        return runs
+
+
+def deterministic_study(
+    block: Mapping[str, Any],
+    base: Path,
+    cases: Mapping[str, Iterable[tuple[str, str]]],
+    converged: tuple[str, str],
+    default_case: tuple[str, str] | None,
+) -> DeterministicStudy:
+    """The comparison of config accuracy.deterministic (validated: a StudyError names the
+    field, the value and what is allowed) over the engines' accuracy cases."""
+    spec = validate_spec(dict(block), DeterministicSpec, "config.yaml accuracy.deterministic", "config block")
+    from damper_analysis.engines import ENGINES
+
+    unknown = sorted((set(spec.finer) | set(spec.variants) | set(spec.engine_seeds)) - set(ENGINES))
+    if unknown:
+        raise StudyError(
+            f"config.yaml accuracy.deterministic: {unknown} are not engines; allowed: {', '.join(ENGINES)}"
+        )
+    return DeterministicStudy(spec, base, {e: tuple(c) for e, c in cases.items()}, converged, default_case)

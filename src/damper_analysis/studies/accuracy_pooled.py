@@ -34,7 +34,7 @@ from collections.abc import Mapping, Sequence
 import numpy as np
 import pandas as pd
 
-from damper_analysis.results.regression import PooledFit, pooled_fit
+from damper_analysis.results.regression import ORDER_BOUNDS, PooledFit, pooled_fit
 from damper_analysis.results.statistics import (
     Interval,
     equivalence,
@@ -43,6 +43,7 @@ from damper_analysis.results.statistics import (
     t_quantile,
 )
 from damper_analysis.studies.accuracy import pareto_front
+from damper_analysis.studies.tables import Study
 
 # The measures whose error is judged, with what a reader calls them.
 MEASURES = {
@@ -52,7 +53,28 @@ MEASURES = {
     "active_rate": "envelope rate, active phase",
     "tail_rate": "envelope rate, tail",
 }
+FALLBACK_ORDER = 1.0  # the step's order where neither the comparison nor the runs give it
 NARROW, WIDE = 0.90, 0.95  # the TOST's interval (alpha 5 %) and the reported one
+
+
+def settings_of(studies: Mapping[str, Study]) -> dict[str, dict[str, float]]:
+    """{study/case: {fraction, stiffness_scale}} of every accuracy case: its step as a
+    fraction of its own critical step (eq. 8; the paper's dt = 1e-6 s is one too), and its
+    contact softening (1: stiff)."""
+    from damper_analysis.model.derived import stable_derived
+    from damper_analysis.model.softening import KEY as SOFTENING
+    from damper_analysis.studies.tables import case_overrides, case_scene, compose
+
+    out = {}
+    for sname, study in studies.items():
+        for cname, case in study.cases.items():
+            overrides = case_overrides(case, 1)
+            d = stable_derived(case_scene(study.base, overrides))
+            out[f"{sname}/{cname}"] = {
+                "fraction": d.timestep / d.critical_step,
+                "stiffness_scale": float(compose(overrides).get(SOFTENING, 1.0)),
+            }
+    return out
 
 
 def _fit_runs(runs: pd.DataFrame, measure: str) -> pd.DataFrame:
@@ -77,14 +99,19 @@ def pooled_errors(
     if len(conv) < 2 or ok["seed"].nunique() < 2:
         return pd.DataFrame(), None
     f0 = float(conv["fraction"].iloc[0])
-    fit = pooled_fit(
+    args = (
         ok[measure].to_numpy(float),
         ok["fraction"].to_numpy(float),
         ok["stiffness_scale"].to_numpy(float),
         ok["seed"].to_numpy(),
-        converged=f0,
-        order=order,
     )
+    fit = pooled_fit(*args, converged=f0, order=order)
+    if order is None and min(abs(fit.order - b) for b in ORDER_BOUNDS) < 1e-3 * fit.order:
+        # The order fitted to the ensemble ran to a bound: the runs do not identify it (the
+        # step's error is below their noise), and at p = 8 the model would call every step
+        # below the converged one's exact. Take first order, the deterministic comparison's
+        # (p ~ 1-1.3 for the reference, docs/results/accuracy/README.md).
+        fit = pooled_fit(*args, converged=f0, order=FALLBACK_ORDER)
     conv_by_seed = conv.set_index("seed")[measure]
     rows = []
     for (study, case), g in runs.groupby(["study", "case"], sort=False):
@@ -216,8 +243,14 @@ def study_tables(
             tables.append(t)
             for rec in recommend(t, targets):
                 recs.append({"engine": engine, "measure": m, **rec})
+            given = orders.get(str(engine))
             fits[f"{engine}/{m}"] = {
                 "order": fit.order,
+                "order_from": "the deterministic comparison"
+                if given is not None
+                else f"fitted: {fit.order_interval.format(digits=2)}"
+                if fit.order_interval is not None
+                else "assumed first order (the order fitted to the runs ran to its bound: not identified)",
                 "a": fit.a.format(digits=4),
                 "softening": {f"{s:g}": iv.format(digits=4) for s, iv in fit.b.items()},
                 "runs": fit.n,

@@ -58,7 +58,8 @@ def check_calibration(config: Mapping[str, Any]) -> None:
 
 def check_accuracy(config: Mapping[str, Any], studies: Mapping[str, Study], accuracy: Mapping[str, Study]) -> None:
     """The accuracy study's names: none shared with the paper's studies, and
-    accuracy.converged / paper_case / default_case naming one of its study/case pairs."""
+    accuracy.converged / paper_case / default_case and engine_cases naming its study/case
+    pairs (an engine's cases must hold the converged one)."""
     for name in sorted(set(studies) & set(accuracy)):
         raise PipelineConfigError(f"study {name!r} is both in `studies` and in accuracy.study; rename one")
     acc = config.get("accuracy") or {}
@@ -68,6 +69,18 @@ def check_accuracy(config: Mapping[str, Any], studies: Mapping[str, Study], accu
         if accuracy and value and value not in known:
             raise PipelineConfigError(
                 f"accuracy.{key}: {value!r} is not a study/case of {acc['study']}; it has: {', '.join(known)}"
+            )
+    for engine, cases in (acc.get("engine_cases") or {}).items():
+        for value in cases:
+            if accuracy and value not in known:
+                raise PipelineConfigError(
+                    f"accuracy.engine_cases.{engine}: {value!r} is not a study/case of {acc['study']}; "
+                    f"it has: {', '.join(known)}"
+                )
+        if acc.get("converged") and acc["converged"] not in cases:
+            raise PipelineConfigError(
+                f"accuracy.engine_cases.{engine} leaves out the converged setting {acc['converged']!r}, "
+                "which every error is measured against"
             )
 
 

@@ -30,15 +30,26 @@ class Matrix:
     seeds: tuple[int, ...]
     engine_seeds: Mapping[str, int] = field(default_factory=dict)
     case_seeds: Mapping[str, tuple[int, ...]] = field(default_factory=dict)
+    # per engine, the only cases it runs (config accuracy.engine_cases; absent: every case)
+    engine_cases: Mapping[str, frozenset[str]] = field(default_factory=dict)
 
     @classmethod
-    def of(cls, engines: Iterable[str], block: Mapping[str, Any]) -> Matrix:
-        """The matrix of a config block with `seeds` (and `engine_seeds`) over these engines."""
-        return cls(tuple(engines), tuple(int(s) for s in block["seeds"]), dict(block.get("engine_seeds") or {}))
+    def of(cls, engines: Iterable[str], block: Mapping[str, Any], study: str | None = None) -> Matrix:
+        """The matrix of a config block with `seeds` (and `engine_seeds`, and `engine_cases`
+        as study/case names, of which those of `study` are kept) over these engines."""
+        only = {
+            e: frozenset(c.split("/", 1)[1] for c in cases if c.split("/", 1)[0] == study)
+            for e, cases in (block.get("engine_cases") or {}).items()
+        }
+        return cls(
+            tuple(engines), tuple(int(s) for s in block["seeds"]), dict(block.get("engine_seeds") or {}), {}, only
+        )
 
     def seeds_of(self, engine: str, case: str | None = None) -> tuple[int, ...]:
         """The seeds an engine runs (of a case: its own under a seed plan): all, or the first
-        `engine_seeds[engine]`."""
+        `engine_seeds[engine]`; none of a case the engine does not run (`engine_cases`)."""
+        if case is not None and engine in self.engine_cases and case not in self.engine_cases[engine]:
+            return ()
         seeds = self.case_seeds.get(case, self.seeds) if case is not None else self.seeds
         n = self.engine_seeds.get(engine)
         return tuple(seeds[:n]) if n else tuple(seeds)
