@@ -162,3 +162,19 @@ def test_a_bad_deterministic_block_is_refused_naming_the_field(change, field):
         deterministic_study(
             {**BLOCK, **change}, SCENES / "baseline.yaml", {"reference": []}, ("timestep", "f010"), None
         )
+
+
+def test_the_step_horizon_ends_where_the_error_stops_telling_the_step():
+    # errors of order 1 in the step up to 5 ms, then the same for every step (chaos has
+    # mixed the runs): the horizon is the last time before
+    t = np.linspace(0.0, 0.01, 101)
+    rng = np.random.default_rng(8)
+    runs = {}
+    for f in (0.0125, 0.05, 0.1, 0.2, 0.4):
+        tr = _synthetic(f, 1.0, t)
+        exact = 0.005 * np.cos(20 * t)
+        # past 5 ms a difference 10x the ordered one, of a size drawn per run
+        mixed = np.where(t > 0.005, exact + 1e-2 * rng.uniform(0.5, 1.5) * t, tr.table["box_x"].to_numpy())
+        runs[Setting(f"f{f:g}", f, 1.0)] = Trace(tr.table.assign(box_x=mixed), tr.meta)
+    _, summary = comparison(runs, parting=1.0, times=[0.001])
+    assert 0.004 <= summary["horizon"] < 0.006

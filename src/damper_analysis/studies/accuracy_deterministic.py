@@ -39,7 +39,7 @@ from damper_analysis.model.overrides import override
 from damper_analysis.model.scene import Scene, SceneError, scene_from_dict
 from damper_analysis.results.divergence import Difference, difference
 from damper_analysis.results.metrics import period
-from damper_analysis.results.regression import power_law
+from damper_analysis.results.regression import ORDER_BOUNDS, power_law
 from damper_analysis.results.trace import Trace
 from damper_analysis.studies.protocol import Run, Spec, StudyProtocol, validate_spec
 from damper_analysis.studies.tables import StudyError
@@ -189,7 +189,9 @@ def step_horizon(errors: Mapping[float, Difference], finest: float, times: np.nd
         if np.any(e <= 0):
             continue  # the common start: no error yet
         law = power_law(np.array(list(errors)), e, level, x0=finest)
-        if law.p.low <= 0:
+        # against a finer run the order is sought in ORDER_BOUNDS: an interval reaching its
+        # lower end is not above 0
+        if law.p.low <= ORDER_BOUNDS[0] * (1 + 1e-9):
             break
         last = float(t)
     return last
