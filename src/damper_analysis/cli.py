@@ -103,10 +103,10 @@ _threshold = _checked_value(
 _nonnegative_int = _checked_value(int, "an integer", lambda v: v >= 0, ">= 0")
 
 
-def _output_folder(path: str, scene: str | None = None, engine: str | None = None) -> Path:
+def _output_folder(path: str, args: argparse.Namespace | None = None) -> Path:
     """The output folder, refused before anything is written if it is a file, lies in a
-    file, cannot be written, or holds the input scene under a name a run of `engine`
-    writes (or clears: engines.base.RunDirectory)."""
+    file, cannot be written, or is not one a run of `args.engine` may use (engines/rundir.py:
+    files the package did not write, without --force; an input where the run writes)."""
     out = Path(path)
     if out.exists() and not out.is_dir():
         raise UsageError(f"--output {path}: is a file, not a folder")
@@ -117,17 +117,11 @@ def _output_folder(path: str, scene: str | None = None, engine: str | None = Non
         raise UsageError(f"--output {path}: {existing} is a file, so the folder cannot be made")
     if not os.access(existing, os.W_OK | os.X_OK):
         raise UsageError(f"--output {path}: {existing} is not writable")
-    if scene is not None and engine is not None:
+    if args is not None:
         from damper_analysis.engines import get_engine
-        from damper_analysis.engines.base import RunDirectory
+        from damper_analysis.engines.base import known_outputs
 
-        written = {*RunDirectory.COMMON, *get_engine(engine).outputs}
-        src = Path(scene).resolve()
-        if src.parent == out.resolve() and src.name in written:
-            raise UsageError(
-                f"--output {path}: holds the input scene {scene}, which the run would overwrite; "
-                "write into another folder"
-            )
+        get_engine(args.engine).folder(out, force=args.force).check(_inputs(args), known_outputs())
     return out
 
 
@@ -186,6 +180,11 @@ def _engine_flags(sp: argparse.ArgumentParser, stages: tuple[str, ...]) -> None:
         else:
             metavar = "S" if option.unit == "s" else ("N" if option.kind is int else "X")
             sp.add_argument(flag, type=_option_value(option), metavar=metavar, help=f"{who}: {option.help}")
+
+
+def _inputs(args: argparse.Namespace) -> tuple[str, ...]:
+    """The input files of a run or render: never overwritten or cleared by it."""
+    return tuple(p for p in (args.scene, getattr(args, "materials", None)) if p)
 
 
 def _engine_options(args: argparse.Namespace) -> dict:
@@ -289,8 +288,8 @@ def cmd_render(args: argparse.Namespace) -> int:
     scene = _load(args)
     options = _engine_options(args)
     validate(scene, args.engine, options)
-    out = _output_folder(args.output, args.scene, args.engine)
-    path = get_engine(args.engine).render(scene, out, **options)
+    out = _output_folder(args.output, args)
+    path = get_engine(args.engine).render(scene, out, force=args.force, inputs=_inputs(args), **options)
     print(path)
     return OK
 
@@ -304,9 +303,9 @@ def cmd_run(args: argparse.Namespace) -> int:
     scene = _load(args)
     options = _engine_options(args)
     validate(scene, args.engine, options)
-    out = _output_folder(args.output, args.scene, args.engine)
+    out = _output_folder(args.output, args)
     bar = ProgressBar(f"{scene.name} on {args.engine}", not args.quiet)
-    _, m = run_scene(scene, args.engine, out, progress=bar, **options)
+    _, m = run_scene(scene, args.engine, out, progress=bar, force=args.force, inputs=_inputs(args), **options)
     if args.json:
         _print_json(m)
     else:
@@ -332,7 +331,7 @@ def _run_seeds(args: argparse.Namespace) -> int:
     options = _engine_options(args)
     for run in runs:
         validate(run.scene, args.engine, options)
-        _output_folder(str(run.outdir), args.scene, args.engine)
+        _output_folder(str(run.outdir), args)
     quiet = args.quiet
     run_batch(
         runs,
@@ -340,6 +339,8 @@ def _run_seeds(args: argparse.Namespace) -> int:
         progress=lambda run: ProgressBar(
             f"{run.scene.name} seed {run.scene.particles.seed} on {args.engine}", not quiet
         ),
+        force=args.force,
+        inputs=_inputs(args),
         **options,
     )
     finished = {r.scene.particles.seed: (r.outdir, r.metrics) for r in runs if r.metrics is not None}
@@ -384,8 +385,9 @@ def _print_metrics(m: Metrics) -> None:
 
 
 def cmd_metrics(args: argparse.Namespace) -> int:
+    from damper_analysis.engines.rundir import MANIFEST, RunDirectory
     from damper_analysis.model.scene import load_scene
-    from damper_analysis.results.metrics import compute_metrics, write_metrics
+    from damper_analysis.results.metrics import METRICS_FILE, compute_metrics, write_metrics
     from damper_analysis.results.trace import read_trace, recorded_scene
     from damper_analysis.runner import case_metrics
 
@@ -397,6 +399,8 @@ def cmd_metrics(args: argparse.Namespace) -> int:
     else:
         m = compute_metrics(trace, args.threshold)
     write_metrics(run, m)
+    if (run / MANIFEST).is_file():  # a run folder of the package's: it lists what it holds
+        RunDirectory(run, ()).record(METRICS_FILE)
     if getattr(args, "measured", None):
         return _measured_beside(args, trace, m)
     if args.json:
@@ -544,6 +548,11 @@ def parser() -> argparse.ArgumentParser:
         # the engines' run options (Engine.options): those that change the inputs on both,
         # those that only change how the engine runs on `run`
         _engine_flags(sp, ("input", "run") if name == "run" else ("input",))
+        sp.add_argument(
+            "--force",
+            action="store_true",
+            help="use an output folder that holds files damper did not write (they are kept, never overwritten)",
+        )
         if name == "run":
             sp.add_argument("--quiet", "-q", action="store_true", help="no progress line")
             sp.add_argument(
@@ -595,7 +604,7 @@ def _raise_signal(signum: int, frame: FrameType | None) -> NoReturn:
 
 def _exit_code(err: BaseException) -> tuple[int, str]:
     """(exit code, one-line message) of an error that reached the command line."""
-    from damper_analysis.engines import EngineError, OptionError
+    from damper_analysis.engines import EngineError, OptionError, RunFolderError
     from damper_analysis.engines.process import EngineInterrupted, EngineTimeout
     from damper_analysis.engines.render import RenderError
     from damper_analysis.model.scene import SceneError
@@ -615,10 +624,14 @@ def _exit_code(err: BaseException) -> tuple[int, str]:
         return ENGINE_FAILED, _one_line(err)
     if isinstance(err, TraceError):
         return BAD_RUN, _one_line(err)
-    if isinstance(err, (SceneError, RenderError, OptionError, UsageError, YamlError, StudyError)):
+    if isinstance(err, (SceneError, RenderError, OptionError, UsageError, YamlError, StudyError, RunFolderError)):
         return BAD_INPUT, _one_line(err)
     if isinstance(err, OSError):  # a disk full, a folder removed under a run, ...
+        from damper_analysis.model.files import disk_full
+
         where = f" {err.filename}" if err.filename else ""
+        if disk_full(err):
+            return BAD_INPUT, f"disk full: cannot write{where} ({err.strerror}); free some space and run again"
         return BAD_INPUT, f"cannot write or read{where}: {err.strerror or err}"
     return INTERNAL, f"internal error: {type(err).__name__}: {_one_line(err)} (rerun with --debug for the traceback)"
 

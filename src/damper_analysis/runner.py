@@ -13,7 +13,7 @@ from damper_analysis.engines import get_engine
 from damper_analysis.engines.base import EngineError, Progress
 from damper_analysis.model.scene import Scene, SceneError, load_scene
 from damper_analysis.results.envelope import locked_bed_references
-from damper_analysis.results.metrics import Metrics, compute_metrics, write_metrics
+from damper_analysis.results.metrics import METRICS_FILE, Metrics, compute_metrics, write_metrics
 from damper_analysis.results.trace import Trace
 
 
@@ -45,10 +45,13 @@ def run_scene(
     **options: Any,
 ) -> tuple[Trace, Metrics]:
     """Run a validated scene on an engine (the run directory records it as run_scene.yaml),
-    then write its metrics.json; returns the trace and the metrics."""
-    trace = get_engine(engine).run(scene, Path(outdir), progress=progress, **options)
+    then write its metrics.json; returns the trace and the metrics. `options` are the
+    engine's, and Engine.run's force, keep and inputs (the run folder's rules)."""
+    adapter = get_engine(engine)
+    trace = adapter.run(scene, Path(outdir), progress=progress, **options)
     metrics = case_metrics(scene, trace, threshold, measure)
     write_metrics(outdir, metrics)
+    adapter.folder(Path(outdir)).record(METRICS_FILE)
     return trace, metrics
 
 
@@ -65,6 +68,7 @@ def run_case(
     """Load a scene with overrides and run it on an engine; writes outdir/run_scene.yaml,
     trace.csv, trace.json and metrics.json. Raises SceneError or EngineError."""
     scene = load_scene(scene_path, overrides)
+    options.setdefault("inputs", (scene_path,))
     trace, _ = run_scene(scene, engine, Path(outdir), progress=progress, threshold=threshold, **options)
     return trace
 

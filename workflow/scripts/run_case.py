@@ -6,7 +6,7 @@ this rule's log and to the terminal, and no trace is written."""
 import os
 
 from damper_analysis.engines.process import prepare_job_environment
-from damper_analysis.studies.job import logged
+from damper_analysis.studies.job import logged, own_files
 
 sm = snakemake
 engine = sm.wildcards.engine
@@ -18,6 +18,7 @@ with logged(sm, f"{engine} run in {', '.join(os.path.dirname(t) for t in traces)
     from damper_analysis.runner import run_case  # after: numba reads its thread count on import
 
     for scene, trace_file in zip(scenes, traces, strict=True):
-        trace = run_case(scene, engine, os.path.dirname(trace_file), **sm.params.options)
+        rundir = os.path.dirname(trace_file)
+        trace = run_case(scene, engine, rundir, keep=own_files(sm, rundir), **sm.params.options)
         meta = trace.meta
         print(f"{engine}: {meta['steps']} steps of {meta['dt']:.3e} s in {meta['wall_seconds']:.1f} s")

@@ -5,6 +5,7 @@ from __future__ import annotations
 from importlib import import_module
 
 from damper_analysis.engines.base import Engine, EngineError, EngineOptionError
+from damper_analysis.engines.rundir import RunFolderError
 from damper_analysis.model.scene import Scene
 
 ENGINES = {
@@ -46,6 +47,7 @@ __all__ = [
     "EngineError",
     "EngineOptionError",
     "OptionError",
+    "RunFolderError",
     "check_options",
     "get_engine",
     "unsupported",

@@ -6,17 +6,18 @@ write the trace. An adapter fills in the engine-specific steps (`write_inputs`, 
 `parse`) and declares its options once (`Engine.options`), so every engine validates its
 options, plans its steps, clears stale results and refuses a blown-up run the same way.
 
-The run directory contract (`RunDirectory`): a run first removes every output a previous
-run of the package may have left there (trace, metrics, logs, the engine's raw files),
-records its exact input as `run_scene.yaml` (a name that cannot collide with a user's
-`scene.yaml`), and writes the sidecar `trace.json` last: a directory holds a result only
-if it holds `trace.json`.
+The run directory contract (`RunDirectory`, engines/rundir.py): every check that can
+refuse a run (options, the scene on this engine, the step, the packing) runs before the
+folder is touched; the folder is locked for the run, refused if it holds files the
+package did not write (unless `force`: they are kept), cleared of what its manifest lists
+(a previous run's outputs, nothing else), and the run records its exact input as
+`run_scene.yaml` (a name that cannot collide with a user's `scene.yaml`) and writes the
+sidecar `trace.json` last: a directory holds a result only if it holds `trace.json`.
 """
 
 from __future__ import annotations
 
 import platform
-import shutil
 import sys
 from abc import ABC, abstractmethod
 from collections.abc import Callable, Mapping
@@ -28,7 +29,9 @@ from typing import Any, ClassVar
 import pandas as pd
 
 from damper_analysis import __version__
+from damper_analysis.engines.rundir import RunDirectory as _Folder
 from damper_analysis.model.derived import Derived, stable_derived
+from damper_analysis.model.files import disk_full, free_bytes, nearly_full
 from damper_analysis.model.packing import Packing, pack
 from damper_analysis.model.scene import Effects, Scene, dump_scene
 from damper_analysis.results.metrics import METRICS_FILE
@@ -254,32 +257,25 @@ class Parsed:
 # --- the run directory ---------------------------------------------------------------------
 
 
-class RunDirectory:
-    """A run's folder: cleared of every output a previous run left, then filled."""
+class RunDirectory(_Folder):
+    """A run's folder (engines/rundir.py): the package's outputs of every run, and this
+    engine's."""
 
-    COMMON = (TABLE, SIDECAR, TABLE + ".part", SIDECAR + ".part", METRICS_FILE, RUN_SCENE)
+    COMMON = (TABLE, SIDECAR, TABLE + ".part", SIDECAR + ".part", METRICS_FILE, "metrics.part", RUN_SCENE)
 
-    def __init__(self, path: Path, engine_outputs: tuple[str, ...]):
-        self.path = Path(path)
-        self.outputs = self.COMMON + tuple(engine_outputs)
-
-    def start(self, scene: Scene) -> None:
-        """Remove every output of a previous run (files and output folders the package
-        writes, nothing else), then record the run's exact input."""
-        if self.path.exists() and not self.path.is_dir():
-            raise EngineError(f"output path {self.path} exists and is not a directory")
-        self.path.mkdir(parents=True, exist_ok=True)
-        for name in self.outputs:
-            target = self.path / name
-            if target.is_dir() and not target.is_symlink():
-                shutil.rmtree(target)
-            else:
-                target.unlink(missing_ok=True)
-        dump_scene(scene, self.path / RUN_SCENE)
+    def __init__(self, path: Path, engine_outputs: tuple[str, ...], *, force: bool = False, keep: tuple[str, ...] = ()):
+        super().__init__(path, self.COMMON + tuple(engine_outputs), force=force, keep=keep)
 
     def finish(self, trace: Trace) -> None:
         """Write the trace, the sidecar last (write_trace renames it into place)."""
         write_trace(self.path, trace)
+
+
+def known_outputs() -> set[str]:
+    """What any engine writes into a run folder (a folder of a version without manifests)."""
+    from damper_analysis.engines import ENGINES, get_engine
+
+    return {*RunDirectory.COMMON, *(o for name in ENGINES for o in get_engine(name).outputs)}
 
 
 # --- the sidecar ---------------------------------------------------------------------------
@@ -442,26 +438,60 @@ class Engine(ABC):
             rows=self.rows(d.steps, every),
         )
 
-    def render(self, scene: Scene, outdir: Path, **options: Any) -> Path:
-        """Write the engine's inputs for `scene` into outdir (no run); returns the main input."""
-        plan = self.plan(scene, **options)
-        outdir = Path(outdir)
-        outdir.mkdir(parents=True, exist_ok=True)
-        return self.write_inputs(plan, outdir)
+    def folder(self, outdir: Path, *, force: bool = False, keep: tuple[str, ...] = ()) -> RunDirectory:
+        """The run folder of this engine's runs and renders (engines/rundir.py)."""
+        return RunDirectory(outdir, self.outputs, force=force, keep=keep)
 
-    def run(self, scene: Scene, outdir: Path, *, progress: Progress | None = None, **options: Any) -> Trace:
-        """Plan, render, execute, parse, check and write the trace. Raises EngineError on
-        failure (keeping the log) and leaves no trace then."""
+    def render(self, scene: Scene, outdir: Path, *, force: bool = False, inputs: tuple = (), **options: Any) -> Path:
+        """Write the engine's inputs for `scene` into outdir (no run; the folder is claimed
+        and cleared as for a run); returns the main input."""
         plan = self.plan(scene, **options)
-        rundir = RunDirectory(outdir, self.outputs)
-        rundir.start(scene)
-        self.write_inputs(plan, rundir.path)
-        execution = self.execute(plan, rundir.path, progress)
-        parsed = self.parse(plan, rundir.path, execution)
-        meta = sidecar(plan, engine=self.name, version=self.version(), wall_seconds=execution.seconds, parsed=parsed)
-        trace = Trace(parsed.table, meta)
-        self.check(trace, plan, execution.log)
-        rundir.finish(trace)
+        with self.folder(outdir, force=force).claimed(inputs, known_outputs()) as rundir:
+            return self.write_inputs(plan, rundir.path)
+
+    def run(
+        self,
+        scene: Scene,
+        outdir: Path,
+        *,
+        progress: Progress | None = None,
+        force: bool = False,
+        keep: tuple[str, ...] = (),
+        inputs: tuple = (),
+        **options: Any,
+    ) -> Trace:
+        """Plan, render, execute, parse, check and write the trace. Raises EngineError on
+        failure (keeping the log) and leaves no trace then. Every check that can refuse
+        runs in `plan`, before the folder is touched; `force` runs beside files the package
+        did not write (kept), `keep` names files the caller writes there itself (a job's
+        log), `inputs` the run's input files (never overwritten or cleared)."""
+        plan = self.plan(scene, **options)
+        with self.folder(outdir, force=force, keep=keep).claimed(inputs, known_outputs()) as rundir:
+            try:
+                dump_scene(scene, rundir.path / RUN_SCENE)
+                self.write_inputs(plan, rundir.path)
+                execution = self.execute(plan, rundir.path, progress)
+                parsed = self.parse(plan, rundir.path, execution)
+                meta = sidecar(
+                    plan, engine=self.name, version=self.version(), wall_seconds=execution.seconds, parsed=parsed
+                )
+                trace = Trace(parsed.table, meta)
+                self.check(trace, plan, execution.log)
+                rundir.finish(trace)
+            except Exception as err:
+                if disk_full(err):  # our own writes name their file (model/files.py); else the folder
+                    assert isinstance(err, OSError)
+                    if err.filename:
+                        raise
+                    raise OSError(err.errno, err.strerror, str(rundir.path)) from err
+                if not nearly_full(rundir.path):
+                    raise
+                # an engine that met a full disk wrote its output short or failed on it
+                raise EngineError(
+                    f"disk full: the file system holding {rundir.path} has {free_bytes(rundir.path)} bytes free, and "
+                    f"the {self.name} run failed on it (its output cut short); free some space and run again",
+                    getattr(err, "log", None),
+                ) from err
         return trace
 
     def check(self, trace: Trace, plan: RunPlan, log: Path) -> None:

@@ -21,6 +21,7 @@ from pathlib import Path
 
 import jinja2
 
+from damper_analysis.model.files import write_text
 from damper_analysis.model.packaged import templates_path
 
 
@@ -99,5 +100,5 @@ def render_template(engine: str, name: str, context: dict) -> str:
 
 
 def write_rendered(engine: str, name: str, context: dict, path: Path) -> Path:
-    path.write_text(render_template(engine, name, context))
+    write_text(path, render_template(engine, name, context))
     return path

@@ -35,6 +35,7 @@ from pydantic import (
 from damper_analysis.model import contact_damping
 from damper_analysis.model import materials as matlib
 from damper_analysis.model.contact_law import Pair
+from damper_analysis.model.files import write_text
 from damper_analysis.model.materials import Integer, Material, Name, Number, refuse_booleans
 from damper_analysis.model.overrides import OverrideError, override
 from damper_analysis.model.yamlio import YamlError, load_mapping
@@ -657,4 +658,4 @@ def deep_merge(base: dict, extra: dict) -> dict:
 
 def dump_scene(scene: Scene, path: Path) -> None:
     """Write the validated scene (materials inlined) as YAML: the exact input of a run."""
-    path.write_text(yaml.safe_dump(scene.model_dump(mode="json", exclude_none=True), sort_keys=False))
+    write_text(path, yaml.safe_dump(scene.model_dump(mode="json", exclude_none=True), sort_keys=False))

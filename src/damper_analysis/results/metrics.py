@@ -35,6 +35,7 @@ import numpy as np
 import pandas as pd
 import yaml
 
+from damper_analysis.model.files import write_text
 from damper_analysis.model.packaged import config_path
 from damper_analysis.results.envelope import crossing_time, envelope_metrics, half_cycle_peaks
 from damper_analysis.results.forced import Drive, forced_response, loss_factor, steady_response, steady_skip
@@ -305,7 +306,7 @@ def _forced(t: np.ndarray, tab: pd.DataFrame, forcing: dict, fill_mass: float | 
 def write_metrics(outdir: Path, metrics: Metrics) -> Path:
     path = Path(outdir) / METRICS_FILE
     tmp = path.with_suffix(".part")
-    tmp.write_text(json.dumps(metrics, indent=2, sort_keys=True, allow_nan=True))
+    write_text(tmp, json.dumps(metrics, indent=2, sort_keys=True, allow_nan=True))
     tmp.replace(path)
     return path
 

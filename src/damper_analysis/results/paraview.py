@@ -18,6 +18,8 @@ from pathlib import Path
 
 import numpy as np
 
+from damper_analysis.model.files import write_text
+
 POST = "post"
 COLLECTION = "damper.pvd"
 
@@ -88,13 +90,14 @@ def write_paraview(outdir: Path, frames: list[Frame], box_size: Sequence[float])
     for k, f in enumerate(frames):
         for part, (stem, text) in enumerate((("particles", _particles_vtp(f)), ("box", _box_vtp(f.box_x, box_size)))):
             name = f"{stem}_{k:05d}.vtp"
-            (post / name).write_text(text)
+            write_text(post / name, text)
             entries.append(f'<DataSet timestep="{f.t:.12g}" group="" part="{part}" file="{name}"/>')
     pvd = post / COLLECTION
-    pvd.write_text(
+    write_text(
+        pvd,
         '<?xml version="1.0"?>\n<VTKFile type="Collection" version="0.1" byte_order="LittleEndian">\n<Collection>\n'
         + "\n".join(entries)
-        + "\n</Collection>\n</VTKFile>\n"
+        + "\n</Collection>\n</VTKFile>\n",
     )
     return pvd
 

@@ -40,6 +40,8 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from damper_analysis.model.files import write_text, writing
+
 TABLE = "trace.csv"
 SIDECAR = "trace.json"
 
@@ -125,11 +127,12 @@ def write_trace(outdir: Path, trace: Trace) -> Path:
     for name in (SIDECAR, TABLE):  # an old result must not survive a new partial write
         (outdir / name).unlink(missing_ok=True)
     table_tmp = outdir / (TABLE + ".part")
-    trace.table.to_csv(table_tmp, index=False, float_format="%.17g")
+    with writing(table_tmp):
+        trace.table.to_csv(table_tmp, index=False, float_format="%.17g")
     os.replace(table_tmp, outdir / TABLE)
     meta = dict(trace.meta, columns=list(trace.table.columns), rows=len(trace.table))
     side_tmp = outdir / (SIDECAR + ".part")
-    side_tmp.write_text(json.dumps(meta, indent=2, sort_keys=True, default=_jsonable))
+    write_text(side_tmp, json.dumps(meta, indent=2, sort_keys=True, default=_jsonable))
     os.replace(side_tmp, outdir / SIDECAR)
     return outdir / TABLE
 

@@ -11,18 +11,30 @@ Unexpected errors keep their traceback (in the log): they are defects, not bad i
 from __future__ import annotations
 
 import contextlib
+import os
 import sys
 from collections.abc import Iterator
+from pathlib import Path
 from typing import Any
 
 from damper_analysis.engines.base import EngineError, EngineOptionError
 from damper_analysis.engines.process import EngineInterrupted
+from damper_analysis.engines.rundir import RunFolderError
+from damper_analysis.model.files import disk_full
 from damper_analysis.model.scene import SceneError
 from damper_analysis.model.yamlio import YamlError
 from damper_analysis.results.trace import TraceError
 from damper_analysis.studies.tables import StudyError
 
-EXPECTED = (EngineError, EngineOptionError, SceneError, StudyError, TraceError, YamlError)
+EXPECTED = (EngineError, EngineOptionError, SceneError, StudyError, TraceError, YamlError, RunFolderError)
+
+
+def own_files(snakemake: Any, rundir: str | Path) -> tuple[str, ...]:
+    """The job's own files inside its run folder (its Snakemake log), relative to it: the
+    run keeps them (Engine.run's `keep`), they are not the user's nor the run's."""
+    root = Path(rundir).resolve()
+    inside = [Path(p).resolve() for p in snakemake.log]
+    return tuple(os.path.relpath(p, root) for p in inside if root in p.parents)
 
 
 @contextlib.contextmanager
@@ -37,6 +49,14 @@ def logged(snakemake: Any, what: str | None = None) -> Iterator[None]:
                 yield
             except EXPECTED as err:
                 message = f"{label} failed: {err}"
+                print(message)
+                if terminal is not None:
+                    print(message, file=terminal)
+                raise SystemExit(1) from None
+            except OSError as err:
+                if not disk_full(err):
+                    raise
+                message = f"{label} failed: disk full: cannot write {err.filename} ({err.strerror})"
                 print(message)
                 if terminal is not None:
                     print(message, file=terminal)

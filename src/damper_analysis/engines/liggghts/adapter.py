@@ -50,8 +50,10 @@ from damper_analysis.engines.liggghts.deck import (
 )
 from damper_analysis.engines.liggghts.effects import EFFECTS, OVERLAP, PARTICLES_DUMP, POST
 from damper_analysis.engines.liggghts.reader import build_trace, loop_seconds_per_step, read_particle_dump, warnings
+from damper_analysis.engines.liggghts.types import restitution_mapping
 from damper_analysis.engines.private_network import available, isolated
 from damper_analysis.engines.process import ProcessEngine, engine_environment
+from damper_analysis.model.scene import Scene
 from damper_analysis.results.paraview import Frame, write_paraview
 
 LOG = "liggghts.log"
@@ -146,6 +148,18 @@ class LiggghtsEngine(ProcessEngine):
         MAX_OVERLAP,
     )
     outputs = (DECK, DATA, MESH, ROWS, CONTACTS_PP, CONTACTS_PW, *CONTACTS_LAST.values(), FINAL, OVERLAP, LOG, POST)
+
+    def unsupported(self, scene: Scene) -> str | None:
+        """The declared refusals, then LIGGGHTS' range of coefficientRestitution: refused
+        before any folder is touched."""
+        why = super().unsupported(scene)
+        if why is not None:
+            return why
+        try:
+            restitution_mapping(scene)
+        except EngineError as err:
+            return err.reason
+        return None
 
     def version(self) -> str:
         return liggghts_version()

@@ -11,6 +11,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from damper_analysis.model.files import write_text
+
 Vec = tuple[float, float, float]
 
 
@@ -54,5 +56,5 @@ def box_stl(inner_size: tuple[float, float, float], name: str = "container") -> 
 
 def write_box_stl(path: Path, inner_size: tuple[float, float, float]) -> Path:
     path = Path(path)
-    path.write_text(box_stl(inner_size))
+    write_text(path, box_stl(inner_size))
     return path

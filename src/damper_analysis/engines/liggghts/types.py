@@ -11,6 +11,7 @@ import numpy as np
 from damper_analysis.engines.base import EngineError
 from damper_analysis.engines.render import comment_text
 from damper_analysis.model.contact_law import law_coefficient
+from damper_analysis.model.files import write_text
 from damper_analysis.model.packing import Packing
 from damper_analysis.model.scene import Scene, required
 
@@ -128,5 +129,5 @@ def write_data(path: Path, scene: Scene, pk: Packing, margin: float) -> Path:
             lines.append(f"{i + 1} {v[0]:.17g} {v[1]:.17g} {v[2]:.17g} {w[0]:.17g} {w[1]:.17g} {w[2]:.17g}")
         if ghost:
             lines.append(f"{pk.n + 1} 0 0 0 0 0 0")
-    path.write_text("\n".join(lines) + "\n")
+    write_text(path, "\n".join(lines) + "\n")
     return path

@@ -35,9 +35,11 @@ from damper_analysis.engines.base import (
 )
 from damper_analysis.engines.process import ProcessEngine
 from damper_analysis.engines.yade import steps
+from damper_analysis.engines.yade.contact import betan_for_restitution
 from damper_analysis.engines.yade.effects import EFFECTS
 from damper_analysis.engines.yade.reader import FINAL, RAW, paraview_frames, parse_output, run_report
 from damper_analysis.engines.yade.script import SCRIPT, TARGET_VERSION, write_script
+from damper_analysis.model.scene import Scene
 from damper_analysis.results.paraview import POST
 
 LOG = "yade.log"
@@ -175,6 +177,20 @@ class YadeEngine(ProcessEngine):
 
     def cores(self, options: Mapping[str, Any]) -> int:
         return int(options.get("threads") or 1)
+
+    def unsupported(self, scene: Scene) -> str | None:
+        """The declared refusals, then the clipped law's reach (YADE's Mindlin law cannot give
+        a restitution below 0.135): refused before any folder is touched."""
+        why = super().unsupported(scene)
+        if why is not None:
+            return why
+        rest = scene.achieved_restitution
+        for e in (rest.particle_particle, rest.particle_wall):
+            try:
+                betan_for_restitution(e)
+            except ValueError as err:
+                return f"YADE's Mindlin law clips the normal force, so {err}"
+        return None
 
     def write_inputs(self, plan: RunPlan, outdir: Path) -> Path:
         if plan.options["dump"]:
