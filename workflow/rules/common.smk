@@ -18,6 +18,10 @@ from damper_analysis.studies import tables as study_tables
 from damper_analysis.engines import get_engine
 from damper_analysis.model.yamlio import load_yaml
 
+# Snakemake reads its config files with a loader that keeps the last of a key given twice:
+# each is read strictly first (model/yamlio.py: duplicate keys, limits, the file named).
+for _configfile in workflow.configfiles:
+    load_yaml(_configfile, "config file")
 validate(config, schema="../schemas/config.schema.yaml")
 
 REPO = Path(workflow.basedir)

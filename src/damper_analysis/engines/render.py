@@ -9,7 +9,7 @@ that is not a plain number or string is refused (RenderError), so no value can e
 line it is written on. Text in a comment goes through the `comment` filter, which turns
 it into one line that cannot continue into the next (LIGGGHTS joins a line ending in `&`
 with the next one) and cannot close a quote; names are restricted further by the scene
-model (damper_analysis.model.materials.NAME_PATTERN).
+model (damper_analysis.model.names.NAME_PATTERN).
 """
 
 from __future__ import annotations

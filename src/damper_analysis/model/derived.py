@@ -222,8 +222,22 @@ def derived(scene: Scene) -> Derived:
 
 def stable_derived(scene: Scene) -> Derived:
     """`derived(scene)`, refusing a step above the stability limit unless the scene says
-    `numerics.allow_unstable_timestep: true` (then the run itself must detect blow-up)."""
-    d = derived(scene)
+    `numerics.allow_unstable_timestep: true` (then the run itself must detect blow-up).
+    Numbers that leave the floats on the way (each input is within 1e-30 to 1e30, their
+    products need not be) are refused naming what they broke."""
+    try:
+        d = derived(scene)
+    except (ZeroDivisionError, OverflowError, ValueError) as err:
+        raise SceneError(
+            f"the scene's numbers are out of the range the time step can be computed in ({err}): "
+            "check the sizes, masses, moduli and speeds"
+        ) from None
+    bad = [k for k, v in d.as_dict().items() if isinstance(v, float) and not math.isfinite(v)]
+    if bad:
+        raise SceneError(
+            f"the scene's numbers give non-finite derived values ({', '.join(bad)}): check the sizes, masses, "
+            "moduli and speeds"
+        )
     if d.timestep > d.critical_step and not scene.numerics.allow_unstable_timestep:
         raise SceneError(
             f"numerics.timestep {d.timestep:.3e} s is above the stability limit {d.critical_step:.3e} s "
@@ -234,11 +248,45 @@ def stable_derived(scene: Scene) -> Derived:
     return d
 
 
+# A run of more steps than this is refused: ~14 h of the cheapest engine on one sphere
+# (0.5 us a step), years on a fill. The paper's runs take 5e6, a 20 s forced sweep 7e7.
+MAX_STEPS = 10**10
+# The box may move at most this many of its own sizes: beyond, positions of box + sphere
+# lose the sphere to rounding (a 1e29 m displacement leaves no digit for a 4 mm sphere).
+MAX_EXCURSION_SIZES = 1000
+
+
+def excursion_fields(scene: Scene) -> list[tuple[str, float]]:
+    """(field, |displacement| it asks of the box, m): the initial displacement, a
+    prescribed amplitude, a driving force's static displacement F0 / k."""
+    c, ex = scene.container, scene.container.excitation
+    out = [("container.excitation.initial_displacement", abs(ex.x0))]
+    if ex.kind == "harmonic" and ex.amplitude is not None:
+        out.append(("container.excitation.amplitude", ex.amplitude))
+    if ex.kind == "force" and ex.amplitude is not None and c.stiffness:
+        out.append(("container.excitation.amplitude / container.stiffness", ex.amplitude / c.stiffness))
+    return out
+
+
 def check_runnable(scene: Scene, d: Derived) -> None:
     """What the time step decides besides stability, and the packing: at least one step
-    of duration (and of settling), output rows no closer than one step (LIGGGHTS would
-    silently write every step), and room for the spheres on the placement lattice."""
+    of duration (and of settling), at most MAX_STEPS, output rows no closer than one step
+    (LIGGGHTS would silently write every step), a box that moves at most
+    MAX_EXCURSION_SIZES of its size, and room for the spheres on the placement lattice."""
     num = scene.numerics
+    limit = MAX_EXCURSION_SIZES * max(scene.container.inner_size)
+    for field, x in excursion_fields(scene):
+        if x > limit:
+            raise SceneError(
+                f"{field}: the box would move {x:.3g} m, more than {MAX_EXCURSION_SIZES} times its size "
+                f"({limit:.3g} m); positions of box and spheres would lose the spheres to rounding"
+            )
+    if d.steps + d.settle_steps > MAX_STEPS:
+        raise SceneError(
+            f"the run would take {d.steps + d.settle_steps:.3g} steps of {d.timestep:.3e} s, more than {MAX_STEPS:.0e}: "
+            "shorten numerics.duration (or the settling), or check the speeds that set the step "
+            f"(impact speed up to {d.max_impact_speed:.3g} m/s)"
+        )
     if d.steps < 1:
         raise SceneError(f"numerics.duration {num.duration:g} s is shorter than one time step ({d.timestep:.3e} s)")
     if scene.effects.settling and d.settle_steps < 1:

@@ -9,12 +9,14 @@ is kept only as `G_reported` (its lead value is inconsistent with E and nu).
 
 from __future__ import annotations
 
+import math
 from functools import lru_cache
 from pathlib import Path
 from typing import Annotated, Any, get_args
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, ValidationInfo, field_validator
 
+from damper_analysis.model.names import ALLOWED, NAME_PATTERN
 from damper_analysis.model.packaged import config_path
 from damper_analysis.model.yamlio import load_yaml
 
@@ -37,26 +39,53 @@ def _holds_bool(value: object) -> bool:
     return isinstance(value, (list, tuple)) and any(_holds_bool(v) for v in value)
 
 
-def refuse_booleans(cls: type[BaseModel], value: Any, info: ValidationInfo) -> Any:
-    """A `field_validator("*", mode="before")`: YAML `true` given for a number is an error,
-    not the number 1 (`count: true` would be one sphere). Checked on the raw input, before
-    pydantic's lax conversion makes it 1."""
+# The magnitudes a number of the model may have, SI: 0, or 1e-30 to 1e30. Beyond them the
+# derived numbers leave the floats (a subnormal 1e-310 m sphere divides by zero, a 1e300 m
+# displacement's energy is inf) long before any physics means anything.
+SMALLEST, LARGEST = 1e-30, 1e30
+
+
+def _extreme(value: object) -> float | None:
+    """A number (or one in a nested list) outside 0 or [SMALLEST, LARGEST] in magnitude."""
+    if isinstance(value, (list, tuple)):
+        return next((x for x in map(_extreme, value) if x is not None), None)
+    if isinstance(value, str):  # PyYAML reads 1.0e300 (no exponent sign) as text; pydantic makes it a float
+        try:
+            value = float(value)
+        except ValueError:
+            return None
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        return None
+    try:
+        size = abs(float(value))
+    except OverflowError:  # an int beyond any float
+        return math.inf
+    if not math.isfinite(size):  # inf, NaN: pydantic's own "finite number" refusal (allow_inf_nan)
+        return None
+    return float(value) if size != 0 and not SMALLEST <= size <= LARGEST else None
+
+
+def check_raw_number(cls: type[BaseModel], value: Any, info: ValidationInfo) -> Any:
+    """A `field_validator("*", mode="before")` on the raw input: YAML `true` given for a
+    number is an error, not the number 1 (`count: true` would be one sphere), checked
+    before pydantic's lax conversion makes it 1; and a number outside 0 or 1e-30 to 1e30
+    in magnitude is an error (finite but beyond what the model computes with)."""
     assert info.field_name is not None  # a field validator is always called for a field
     if _holds_bool(value) and not _mentions_bool(cls.model_fields[info.field_name].annotation):
         raise ValueError(f"a number is expected, not the boolean {str(value).lower()}")
+    bad = _extreme(value)
+    if bad is not None and math.isfinite(bad):
+        raise ValueError(
+            f"{bad!r} is outside the magnitudes the model computes with: 0, or {SMALLEST:g} to {LARGEST:g}"
+        )
+    if bad is not None:
+        raise ValueError(f"a number beyond {LARGEST:g} is outside the magnitudes the model computes with")
     return value
 
 
-# Names reach engine inputs (deck comments, script comments, data-file titles): one line
-# of a safe character set, so no name can end a comment or start a command.
-NAME_PATTERN = r"^[A-Za-z0-9][A-Za-z0-9_.+@-]{0,63}$"
-Name = Annotated[
-    str,
-    Field(
-        pattern=NAME_PATTERN,
-        description="letters, digits and _ . + - @ (at most 64, starting with a letter or digit)",
-    ),
-]
+# Names reach engine inputs (deck comments, script comments, data-file titles) and file
+# names: the one rule of model/names.py.
+Name = Annotated[str, Field(pattern=NAME_PATTERN, description=ALLOWED)]
 
 
 class LibraryError(ValueError):
@@ -67,7 +96,7 @@ class Material(BaseModel):
     """An isotropic elastic material."""
 
     model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
-    _no_booleans = field_validator("*", mode="before")(refuse_booleans)
+    _raw_numbers = field_validator("*", mode="before")(check_raw_number)
 
     name: Name = "custom"
     E: Number = Field(gt=0, description="Young's modulus, Pa")

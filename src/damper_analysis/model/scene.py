@@ -36,7 +36,7 @@ from damper_analysis.model import contact_damping
 from damper_analysis.model import materials as matlib
 from damper_analysis.model.contact_law import Pair
 from damper_analysis.model.files import write_text
-from damper_analysis.model.materials import Integer, Material, Name, Number, refuse_booleans
+from damper_analysis.model.materials import Integer, Material, Name, Number, check_raw_number
 from damper_analysis.model.overrides import OverrideError, override
 from damper_analysis.model.yamlio import YamlError, load_mapping
 
@@ -65,7 +65,7 @@ def required(value: T | None, field: str) -> T:
 class _Strict(BaseModel):
     # allow_inf_nan=False: inf and NaN are refused in every number, nested ones included
     model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
-    _no_booleans = field_validator("*", mode="before")(refuse_booleans)
+    _raw_numbers = field_validator("*", mode="before")(check_raw_number)
 
 
 def _resolve_material(value: Any, info: ValidationInfo) -> Any:

@@ -13,6 +13,7 @@ Each as a fraction of the total dissipation; NaN where the engine does not repor
 
 from __future__ import annotations
 
+import html
 import math
 from pathlib import Path
 from typing import Any
@@ -277,7 +278,7 @@ def table2(summary: pd.DataFrame, info: dict, engines: list[str], reference: str
 
 def table2_html(t2: pd.DataFrame, engines: list[str]) -> str:
     """Table 2 as a small HTML page (mean and seed standard deviation (decayed seeds), trend
-    per study)."""
+    per study); every text from the study files (study, case names) escaped."""
 
     def fmt(m: object, s: object) -> str:
         if not isinstance(m, float) or not math.isfinite(m):
@@ -293,10 +294,11 @@ def table2_html(t2: pd.DataFrame, engines: list[str]) -> str:
         "standard deviation; n decayed/n seeds). Trend: the study's rank order of cases equals "
         "the paper's. The engines' agreement with the reference (an interval and a verdict per "
         "measure) is in agreement.csv.</p>",
-        "<table><tr>" + "".join(f"<th>{h}</th>" for h in head) + "</tr>",
+        "<table><tr>" + "".join(f"<th>{html.escape(h)}</th>" for h in head) + "</tr>",
     ]
     for _, r in t2.iterrows():
-        cells = [r["study"], r["case"], r["role"], _num(r["paper_simulated"]), _num(r["paper_measured"])]
+        cells = [html.escape(str(r[k])) for k in ("study", "case", "role")]
+        cells += [_num(r["paper_simulated"]), _num(r["paper_measured"])]
         for e in engines:
             cells.append(f"{fmt(r.get(f'{e}_mean'), r.get(f'{e}_std'))} ({r.get(f'{e}_decayed', '-')})")
         for e in engines:

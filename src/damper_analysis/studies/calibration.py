@@ -25,7 +25,8 @@ from typing import Any
 
 import yaml
 
-from damper_analysis.studies.tables import case_scene, compose
+from damper_analysis.model.yamlio import load_mapping
+from damper_analysis.studies.tables import StudyError, case_scene, compose
 
 
 @dataclass
@@ -221,7 +222,7 @@ def write_calibration(path: str | Path, record: dict) -> None:
 
 
 def read_calibration_record(path: str | Path) -> dict:
-    return yaml.safe_load(Path(path).read_text())
+    return load_mapping(path, "calibration file", StudyError)
 
 
 def _plain(x: Any) -> Any:

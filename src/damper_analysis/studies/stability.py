@@ -19,6 +19,7 @@ import numpy as np
 from pydantic import Field, model_validator
 
 from damper_analysis.engines import ENGINES, get_engine
+from damper_analysis.model.names import Name
 from damper_analysis.model.packaged import config_path
 from damper_analysis.model.scene import Scene, deep_merge, load_scene
 from damper_analysis.results.trace import Trace
@@ -87,7 +88,7 @@ class StabilitySpec(Spec):
 
     base_scene: str
     defaults: Defaults
-    cases: dict[str, CaseSpec]
+    cases: dict[Name, CaseSpec]  # a case's name becomes a folder (model/names.py)
 
     @model_validator(mode="after")
     def _known_engines(self) -> StabilitySpec:

@@ -29,8 +29,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-import yaml
-
+from damper_analysis.model.names import check_name
 from damper_analysis.model.overrides import override
 from damper_analysis.model.scene import Scene, load_scene
 from damper_analysis.model.yamlio import load_mapping
@@ -136,7 +135,11 @@ def grid_cases(study: str, grid: Any, common: dict, where: Path) -> dict[str, tu
         short = [str(k).replace(".", "_") for k in keys]
     out: dict[str, tuple[str, dict]] = {}
     for point in itertools.product(*(grid[k] for k in keys)):
-        name = "_".join(f"{s}{value_label(v)}" for s, v in zip(short, point))
+        name = check_name(
+            "_".join(f"{s}{value_label(v)}" for s, v in zip(short, point)),
+            f"study {study!r} in {where}: grid point {list(point)}",
+            StudyError,
+        )
         if name in out:
             raise StudyError(f"study {study!r} in {where}: grid values {point} repeat the case name {name!r}")
         label = ", ".join(f"{s}={v}" for s, v in zip(short, point))
@@ -158,6 +161,7 @@ def study_table(path: str | Path) -> StudyTable:
     default_base = raw.get("base")
     studies = {}
     for sname, s in raw["studies"].items():
+        check_name(sname, f"study file {path}: studies.{sname}", StudyError)  # a folder of the results
         base_text = s.get("base", default_base)
         if base_text is None:
             raise StudyError(f"study {sname!r} in {path}: no base scene (give `base:` at the top or in the study)")
@@ -169,6 +173,7 @@ def study_table(path: str | Path) -> StudyTable:
             raise StudyError(f"study {sname!r} in {path}: give `cases:`, a `grid:` or both")
         cases = {}
         for cname, c in (s.get("cases") or {}).items():
+            check_name(cname, f"study {sname!r} in {path}: cases.{cname}", StudyError)
             paper = c.get("paper") or {}
             cases[cname] = Case(
                 study=sname,
@@ -253,7 +258,7 @@ def case_scene(base: str | Path, overrides: dict | None = None) -> Scene:
 
 def read_calibration(path: str | Path) -> dict[str, Any]:
     """The fitted parameter of a calibration file as {dotted key: value}."""
-    data = yaml.safe_load(Path(path).read_text())
+    data = load_mapping(path, "calibration file", StudyError)
     return {data["parameter"]: data["value"]}
 
 

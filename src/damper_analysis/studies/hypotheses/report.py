@@ -3,6 +3,7 @@ set, the study's CPU time, and the HTML table of the report."""
 
 from __future__ import annotations
 
+import html
 from typing import Any
 
 import pandas as pd
@@ -51,14 +52,16 @@ def plain(x: Any) -> Any:
 
 def html_table(hs: HypothesisStudy, scores: pd.DataFrame, verdicts: pd.DataFrame, headline: dict) -> str:
     """Sets x studies: tau, p(order) and rms_log of each set's headline measure, on each
-    engine; then every verdict with its evidence."""
+    engine; then every verdict with its evidence. Every text from the study file or the
+    runs is escaped (a title holding `<script>` is shown, not run)."""
+    esc = html.escape
     studies = list(dict.fromkeys(st for s in hs.sets.values() for st in s.studies))
-    head = "".join(f"<th>{st}</th>" for st in studies)
+    head = "".join(f"<th>{esc(st)}</th>" for st in studies)
     lines = [
         "<html><head><meta charset='utf-8'><style>td,th{padding:2px 8px;border-bottom:1px solid #ccc;"
         "vertical-align:top}table{border-collapse:collapse;font-family:sans-serif;font-size:13px}</style></head><body>",
         "<h3>What reproduces the paper</h3>",
-        f"<p>Headline decay measure: <b>{headline.get('headline', '-')}</b>. Cell: Kendall tau of the order of the "
+        f"<p>Headline decay measure: <b>{esc(str(headline.get('headline', '-')))}</b>. Cell: Kendall tau of the order of the "
         "seed means against the paper's / probability of the paper's full order over bootstrap resamples of the "
         f"packing seeds / RMS of log(T/T_fit) - log(P/P_fit) over the predicted cases; {len(hs.seeds)} seeds.</p>",
         f"<table><tr><th>set</th><th>engine</th><th>measure</th>{head}<th>overall verdict</th></tr>",
@@ -75,13 +78,13 @@ def html_table(hs: HypothesisStudy, scores: pd.DataFrame, verdicts: pd.DataFrame
                 r = hit.iloc[0]
                 cells.append(
                     f"<td>{r['kendall_tau']:+.2f} / {r['p_order']:.2f} / {r['rms_log']:.3f}<br>"
-                    f"<small>{r['order']}</small></td>"
+                    f"<small>{esc(str(r['order']))}</small></td>"
                 )
             v = verdicts[(verdicts["set"] == name) & (verdicts["engine"] == engine) & (verdicts["test"] == "overall")]
             verdict = v["verdict"].iloc[0] if len(v) else "-"
             lines.append(
-                f"<tr><td><b>{name}</b><br><small>{s.title}</small></td><td>{engine}</td>"
-                f"<td>{s.measure}</td>{''.join(cells)}<td>{verdict}</td></tr>"
+                f"<tr><td><b>{esc(name)}</b><br><small>{esc(s.title)}</small></td><td>{esc(engine)}</td>"
+                f"<td>{esc(s.measure)}</td>{''.join(cells)}<td>{esc(str(verdict))}</td></tr>"
             )
     lines.append(
         "</table><h4>Verdicts (criteria stated in the study file before the runs)</h4><table>"
@@ -89,8 +92,9 @@ def html_table(hs: HypothesisStudy, scores: pd.DataFrame, verdicts: pd.DataFrame
     )
     for _, r in verdicts.iterrows():
         lines.append(
-            f"<tr><td>{r['set']}</td><td>{r['engine']}</td><td>{r['test']}</td><td>{r['verdict']}</td>"
-            f"<td><small>{r['evidence']}</small></td></tr>"
+            "<tr>"
+            + "".join(f"<td>{esc(str(r[k]))}</td>" for k in ("set", "engine", "test", "verdict"))
+            + f"<td><small>{esc(str(r['evidence']))}</small></td></tr>"
         )
     lines.append("</table>")
     refused = headline.get("refused") or {}
@@ -98,7 +102,7 @@ def html_table(hs: HypothesisStudy, scores: pd.DataFrame, verdicts: pd.DataFrame
         lines.append("<h4>Cases a set cannot run</h4><ul>")
         for name, cases in refused.items():
             for key, msg in cases.items():
-                lines.append(f"<li>{name}: {key}: <small>{msg}</small></li>")
+                lines.append(f"<li>{esc(name)}: {esc(str(key))}: <small>{esc(str(msg))}</small></li>")
         lines.append("</ul>")
     lines.append("</body></html>")
     return "\n".join(lines) + "\n"

@@ -11,10 +11,11 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Annotated, ClassVar, Literal
 
-import yaml
 from pydantic import Field
 
+from damper_analysis.model.names import Name
 from damper_analysis.model.scene import SceneError, required
+from damper_analysis.model.yamlio import load_mapping
 from damper_analysis.results.metrics import DECAY_MEASURES
 from damper_analysis.studies.protocol import Run, Spec, StudyProtocol, validate_spec
 from damper_analysis.studies.tables import Case, Study, StudyError, case_scene, compose, study_table
@@ -232,7 +233,7 @@ class HypothesesSpec(Spec):
     engine: str = "reference"
     measure: Measure = "fit"
     overrides: dict = Field(default_factory=dict)
-    sets: dict[str, SetSpec] = Field(min_length=1)
+    sets: dict[Name, SetSpec] = Field(min_length=1)  # a set's name becomes a folder (model/names.py)
     baseline: str | None = None
     confirm: dict[str, str] = Field(default_factory=dict)
     bootstrap: dict[str, int] = Field(default_factory=lambda: {"resamples": 2000, "seed": 0})
@@ -286,12 +287,9 @@ def load_hypotheses(
     when it is among them, else the headline choice falls to the first kept set). `seeds`
     replaces the file's packing seeds (a replicate on a second, disjoint sample)."""
     path = Path(path)
-    try:
-        # not the strict loader: the file's sets share their text by YAML merge keys
-        # (`<<: *cn`), whose overrides the strict loader refuses as keys given twice
-        raw = yaml.safe_load(path.read_text())
-    except OSError as err:
-        raise StudyError(f"cannot read hypothesis study {path}: {err.strerror}") from None
+    # the strict loader (a key given twice is an error; the sets' text shared by YAML merge
+    # keys, `<<: *cn`, may be overridden), its limits, the file named in every error
+    raw = load_mapping(path, "hypothesis study", StudyError)
     spec = validate_spec(raw, HypothesesSpec, path, "hypothesis study")
     paper = study_table(path.parent / raw["paper"])
     seeds_ = tuple(int(s) for s in (seeds or raw["seeds"]))
