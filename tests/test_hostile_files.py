@@ -314,3 +314,11 @@ def test_table2_escapes_study_and_case_names():
                         "paper_measured": None}])  # fmt: skip
     page = table2_html(t2, [])
     assert "<script>" not in page and "<i>c</i>" not in page and "&lt;i&gt;c&lt;/i&gt;" in page
+
+
+@pytest.mark.parametrize("engine,option", [("yade", "--threads"), ("liggghts", "--mpi")])
+def test_a_hundred_thousand_workers_are_refused(engine, option, tmp_path, capsys):
+    # YADE given 100,000 OpenMP threads died of SIGSEGV after the folder was cleared
+    refused(capsys, "run", SCENES / "single_drop.yaml", "-e", engine, "-o", tmp_path / "run", option, "100000",
+            fragments=["100000 is above 1024"])  # fmt: skip
+    assert not (tmp_path / "run").exists()

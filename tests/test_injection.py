@@ -27,6 +27,8 @@ from damper_analysis.engines.yade.adapter import YadeEngine
 from damper_analysis.engines.yade.script import SCRIPT
 from damper_analysis.model.scene import SceneError, deep_merge, load_scene, scene_from_dict
 
+pytestmark = pytest.mark.security  # every case here is an injection into an engine's input
+
 HOSTILE = [
     "x\nshell touch PWNED",
     "x\r\nimport os; os.system('touch PWNED')",

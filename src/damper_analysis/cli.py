@@ -391,6 +391,8 @@ def cmd_metrics(args: argparse.Namespace) -> int:
     from damper_analysis.results.trace import read_trace, recorded_scene
     from damper_analysis.runner import case_metrics
 
+    if getattr(args, "plot", None):
+        _plot_path(args.plot)
     run = Path(args.run)
     trace = read_trace(run)  # refuses a trace that does not match its sidecar or scene
     scene_file = recorded_scene(run)
@@ -412,6 +414,25 @@ def cmd_metrics(args: argparse.Namespace) -> int:
 
 # the metrics of a run and of a rig trace side by side (names of results/metrics.py Metrics)
 MEASURED_KEYS = ("decay_time", "crossing_time", "fit_decay_time", "period", "initial_amplitude")
+
+
+def _plot_path(path: str) -> str:
+    """--plot FILE, refused before any work if matplotlib cannot write its format."""
+    from matplotlib.figure import Figure
+
+    formats = Figure().canvas.get_supported_filetypes()
+    suffix = Path(path).suffix.lower().lstrip(".")
+    if suffix not in formats:
+        raise UsageError(
+            f"--plot {path}: {'.' + suffix if suffix else 'no suffix'} is not a format matplotlib writes; "
+            f"allowed: {', '.join('.' + f for f in sorted(formats))}"
+        )
+    parent = Path(path).parent
+    while not parent.exists():
+        parent = parent.parent
+    if not parent.is_dir() or not os.access(parent, os.W_OK | os.X_OK):
+        raise UsageError(f"--plot {path}: {parent} is not a writable folder")
+    return path
 
 
 def _measured_beside(args: argparse.Namespace, trace: Trace, m: Metrics) -> int:
@@ -445,9 +466,11 @@ def _finished_metrics(run: str) -> Metrics:
     from damper_analysis.results.metrics import read_metrics
     from damper_analysis.results.trace import TraceError, read_trace
 
-    trace = read_trace(Path(run))
+    trace = read_trace(Path(run))  # refuses a table edited after the run (its checksum)
     m = read_metrics(Path(run))
-    for key in ("scene_hash", "engine"):
+    for key in ("scene_hash", "engine", "table_sha256"):
+        if key == "table_sha256" and (key not in m or key not in trace.meta):  # runs before the checksum
+            continue
         if m.get(key) != trace.meta.get(key):
             raise TraceError(
                 f"{Path(run) / 'metrics.json'}: {key} {m.get(key)!r} is not the trace's {trace.meta.get(key)!r} "
@@ -458,6 +481,15 @@ def _finished_metrics(run: str) -> Metrics:
 
 def cmd_compare(args: argparse.Namespace) -> int:
     rows = [_finished_metrics(d) for d in args.runs]
+    # a difference of the reading is not one of the runs: +107 % of a trace against itself
+    for key, how in (("threshold", "damper metrics RUN --threshold {}"), ("decay_measure", "decay_measure {}")):
+        seen = {d: m.get(key) for d, m in zip(args.runs, rows) if m.get(key) is not None}
+        if len(set(seen.values())) > 1:
+            listed = ", ".join(f"{v} in {d}" for d, v in seen.items())
+            raise UsageError(
+                f"the runs were read with different {key} ({listed}): compare runs read alike "
+                f"({how.format(next(iter(seen.values())))})"
+            )
     cols = ["engine", "scene", "decay_time", "e_diss_total", "balance_residual_max", "wall_seconds"]
     ref = rows[0].get("decay_time")
     relative = [

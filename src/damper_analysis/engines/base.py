@@ -69,7 +69,7 @@ class Option:
 
     `stage` "input": the option changes the engine's input files (`damper render` takes
     it), "run": only how the engine runs (`damper run` only). `above`: numbers must be
-    greater than it; `minimum`: at least it. `value_of`: the bool option whose flag takes
+    greater than it; `minimum`: at least it; `maximum`: at most it. `value_of`: the bool option whose flag takes
     this one as its optional value (`--dump [EVERY]` sets dump and dump_interval)."""
 
     name: str
@@ -81,6 +81,7 @@ class Option:
     stage: str = "input"
     unit: str = ""  # numbers: the unit the value is in ("s")
     value_of: str | None = None
+    maximum: float | None = None  # numbers: at most it
 
     def check(self, engine: str, value: Any) -> Any:
         if value is None:
@@ -97,9 +98,14 @@ class Option:
             raise EngineOptionError(f"{engine} option {self.name}: {value!r} is below {self.minimum:g}")
         if self.above is not None and not value > self.above:
             raise EngineOptionError(f"{engine} option {self.name}: {value!r} must be above {self.above:g}")
+        if self.maximum is not None and value > self.maximum:
+            raise EngineOptionError(f"{engine} option {self.name}: {value!r} is above {self.maximum:g}")
         return self.kind(value)
 
 
+# Processes or threads of one run: YADE given 100,000 OpenMP threads died of SIGSEGV; no
+# node this package runs on has more cores than this.
+MAX_WORKERS = 1024
 TIMEOUT = Option("timeout", float, None, "wall-clock limit of the engine process, s", above=0.0, stage="run", unit="s")
 MAX_OVERLAP = Option("max_overlap", bool, False, "add the max_overlap_ratio column (looked for 10x per contact)")
 # ParaView files in post/ (results/paraview.py), every engine; nothing is written unless asked

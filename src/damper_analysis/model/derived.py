@@ -251,6 +251,13 @@ def stable_derived(scene: Scene) -> Derived:
 # A run of more steps than this is refused: ~14 h of the cheapest engine on one sphere
 # (0.5 us a step), years on a fill. The paper's runs take 5e6, a 20 s forced sweep 7e7.
 MAX_STEPS = 10**10
+# A periodic motion of the box (the drive, or the free box's own) must be resolved: rows
+# per period for what is read from the rows (peaks, the forced fit's X'' by differences:
+# error (2 pi / N)^2 / 12, 0.8 % at 20), steps per period for the leapfrog (phase error
+# (omega dt)^2 / 24 a step). Below them a run gave nonsense with exit 0 (a fill mass of
+# -64 times the real one).
+MIN_ROWS_PER_PERIOD = 20
+MIN_STEPS_PER_PERIOD = 100
 # The box may move at most this many of its own sizes: beyond, positions of box + sphere
 # lose the sphere to rounding (a 1e29 m displacement leaves no digit for a 4 mm sphere).
 MAX_EXCURSION_SIZES = 1000
@@ -268,11 +275,24 @@ def excursion_fields(scene: Scene) -> list[tuple[str, float]]:
     return out
 
 
+def periodic_motions(scene: Scene, d: Derived) -> list[tuple[str, float]]:
+    """(what, frequency in Hz) of the box's periodic motions: its drive, and its own on the
+    spring when it is free."""
+    ex = scene.container.excitation
+    out = []
+    if ex.kind in ("harmonic", "force") and ex.frequency is not None:
+        out.append(("container.excitation.frequency", ex.frequency))
+    if d.natural_frequency is not None:
+        out.append(("the box's natural frequency sqrt(k / M) / (2 pi)", d.natural_frequency))
+    return out
+
+
 def check_runnable(scene: Scene, d: Derived) -> None:
     """What the time step decides besides stability, and the packing: at least one step
     of duration (and of settling), at most MAX_STEPS, output rows no closer than one step
-    (LIGGGHTS would silently write every step), a box that moves at most
-    MAX_EXCURSION_SIZES of its size, and room for the spheres on the placement lattice."""
+    (LIGGGHTS would silently write every step), the box's periodic motions resolved by
+    rows and steps, a box that moves at most MAX_EXCURSION_SIZES of its size, and room
+    for the spheres on the placement lattice."""
     num = scene.numerics
     limit = MAX_EXCURSION_SIZES * max(scene.container.inner_size)
     for field, x in excursion_fields(scene):
@@ -280,6 +300,19 @@ def check_runnable(scene: Scene, d: Derived) -> None:
             raise SceneError(
                 f"{field}: the box would move {x:.3g} m, more than {MAX_EXCURSION_SIZES} times its size "
                 f"({limit:.3g} m); positions of box and spheres would lose the spheres to rounding"
+            )
+    for field, f in periodic_motions(scene, d):
+        rows, steps = 1 / (f * num.output_interval), 1 / (f * d.timestep)
+        if rows < MIN_ROWS_PER_PERIOD:
+            raise SceneError(
+                f"{field} {f:.4g} Hz: numerics.output_interval {num.output_interval:g} s gives {rows:.3g} rows a "
+                f"period, at least {MIN_ROWS_PER_PERIOD} resolve it: use output_interval <= "
+                f"{1 / (MIN_ROWS_PER_PERIOD * f):.3g} s"
+            )
+        if steps < MIN_STEPS_PER_PERIOD:
+            raise SceneError(
+                f"{field} {f:.4g} Hz: the time step {d.timestep:.3e} s gives {steps:.3g} steps a period, at least "
+                f"{MIN_STEPS_PER_PERIOD} resolve it: use numerics.timestep <= {1 / (MIN_STEPS_PER_PERIOD * f):.3e} s"
             )
     if d.steps + d.settle_steps > MAX_STEPS:
         raise SceneError(

@@ -33,6 +33,9 @@ UNITS = {
     "x": {"m": 1.0, "mm": 1e-3, "um": 1e-6},
     "a": {"m/s^2": 1.0, "m/s2": 1.0, "g": STANDARD_GRAVITY},
 }
+# The sampling a rig trace may have: 1 GHz to one sample in 1,000 s; beyond, the
+# numbers (a 1e-300 s time scale) break the envelope fit, not just the physics.
+MIN_SAMPLE_S, MAX_SAMPLE_S = 1e-9, 1e3
 HEADER = re.compile(r"^\s*(\w+)\s*\[\s*([^\]]+?)\s*\]\s*$")
 
 
@@ -94,6 +97,12 @@ def read_measured(path: str | Path) -> Measured:
     t = values["t"]
     if len(t) < 16 or np.any(np.diff(t) <= 0):
         raise MeasuredError(f"{path}: t must increase strictly over at least 16 rows (got {len(t)} rows)")
+    step = float(np.median(np.diff(t)))
+    if not MIN_SAMPLE_S <= step <= MAX_SAMPLE_S:
+        raise MeasuredError(
+            f"{path}: t advances {step:.3g} s a row; a rig samples every {MIN_SAMPLE_S:g} to {MAX_SAMPLE_S:g} s "
+            "(is the unit in the header right?)"
+        )
     t = t - t[0]
     if "x" in values:
         return Measured(path, t, values["x"], "displacement")

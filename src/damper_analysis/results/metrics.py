@@ -72,6 +72,7 @@ class Metrics(TypedDict, total=False):
     engine: Annotated[str | None, Quantity("", "the engine that wrote the trace", "about", brief=True)]
     scene: Annotated[str | None, Quantity("", "the scene's name", "about", brief=True)]
     scene_hash: Annotated[str | None, Quantity("", "the scene's digest", "about")]
+    table_sha256: Annotated[str | None, Quantity("", "sha256 of the trace.csv these were read from", "about")]
     decay_measure: Annotated[str, Quantity("", "which decay measure decay_time is (DECAY_MEASURES)", "about")]
     decay_time: Annotated[float, Quantity("s", "the headline decay measure (decay_measure)", "run", brief=True)]
     threshold: Annotated[float, Quantity("1", "decay threshold, a fraction of the initial amplitude", "run", True)]
@@ -244,6 +245,7 @@ def compute_metrics(
         "engine": trace.meta.get("engine"),
         "scene": trace.meta.get("scene"),
         "scene_hash": trace.meta.get("scene_hash"),
+        "table_sha256": trace.meta.get("table_sha256"),  # the table these were read from
         "duration": float(t[-1]),
         "threshold": threshold,
         "initial_amplitude": float(abs(x[0])),

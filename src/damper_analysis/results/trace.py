@@ -32,6 +32,8 @@ sidecar last, so a trace without its sidecar is never a result.
 
 from __future__ import annotations
 
+import hashlib
+import io
 import json
 import os
 from dataclasses import dataclass, field
@@ -40,7 +42,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from damper_analysis.model.files import write_text, writing
+from damper_analysis.model.files import write_text
 
 TABLE = "trace.csv"
 SIDECAR = "trace.json"
@@ -117,6 +119,14 @@ class Trace:
         return self.energy_excess() + diss
 
 
+# The sidecar's record of the table's bytes: a table edited after the run is refused.
+CHECKSUM = "table_sha256"
+
+
+def table_digest(data: bytes) -> str:
+    return hashlib.sha256(data).hexdigest()
+
+
 def write_trace(outdir: Path, trace: Trace) -> Path:
     """Write trace.csv and trace.json atomically into outdir; returns the table path."""
     outdir = Path(outdir)
@@ -127,9 +137,10 @@ def write_trace(outdir: Path, trace: Trace) -> Path:
     for name in (SIDECAR, TABLE):  # an old result must not survive a new partial write
         (outdir / name).unlink(missing_ok=True)
     table_tmp = outdir / (TABLE + ".part")
-    with writing(table_tmp):
-        trace.table.to_csv(table_tmp, index=False, float_format="%.17g")
+    text = trace.table.to_csv(index=False, float_format="%.17g", lineterminator="\n")
+    write_text(table_tmp, text)
     os.replace(table_tmp, outdir / TABLE)
+    trace.meta[CHECKSUM] = table_digest(text.encode())  # the metrics copy it: stale ones show
     meta = dict(trace.meta, columns=list(trace.table.columns), rows=len(trace.table))
     side_tmp = outdir / (SIDECAR + ".part")
     write_text(side_tmp, json.dumps(meta, indent=2, sort_keys=True, default=_jsonable))
@@ -157,8 +168,9 @@ def recorded_scene(outdir: Path) -> Path | None:
 def read_trace(outdir: Path) -> Trace:
     """The trace of a finished run, checked against its sidecar: a table without its
     sidecar is not a finished run, and one whose rows or columns differ from what the
-    sidecar records, that holds NaN or inf, or whose run recorded a scene with another
-    hash is refused (TraceError naming the file)."""
+    sidecar records, that holds NaN or inf, whose bytes are not those the run wrote (the
+    sidecar's sha256), or whose run recorded a scene with another hash is refused
+    (TraceError naming the file)."""
     outdir = Path(outdir)
     side, table_path = outdir / SIDECAR, outdir / TABLE
     if not side.is_file():
@@ -173,7 +185,8 @@ def read_trace(outdir: Path) -> Trace:
     if missing:
         raise TraceError(f"{side}: not a trace sidecar (lacks {', '.join(missing)})")
     try:
-        table = pd.read_csv(table_path)
+        data = table_path.read_bytes()
+        table = pd.read_csv(io.BytesIO(data))
     except FileNotFoundError:
         raise TraceError(f"{table_path}: missing, but its sidecar {SIDECAR} says the run finished") from None
     except (OSError, UnicodeDecodeError, pd.errors.ParserError, pd.errors.EmptyDataError) as err:
@@ -196,6 +209,12 @@ def read_trace(outdir: Path) -> Trace:
         raise TraceError(
             f"{table_path}: {values[row, col]} in column {table.columns[col]} at row {row + 1} (t = "
             f"{table['t'].iloc[row]!r} s); a finished run holds finite numbers only"
+        )
+    # last: the checks above name what is wrong more precisely
+    if CHECKSUM in meta and table_digest(data) != meta[CHECKSUM]:  # (sidecars before it: not checked)
+        raise TraceError(
+            f"{table_path}: its content is not what the run wrote (sha256 {table_digest(data)[:12]}..., the sidecar "
+            f"records {str(meta[CHECKSUM])[:12]}...): edited or damaged after the run"
         )
     scene_file = recorded_scene(outdir)
     if scene_file is not None:

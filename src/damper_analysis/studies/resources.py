@@ -30,6 +30,16 @@ Where the numbers come from (this 2-core machine; README "Measured here"):
   70, 2,000 and 20,000 spheres: reference and LIGGGHTS 1.6 kB, YADE 14 kB; an extra
   LIGGGHTS rank 15-40 MB; per output row, ROW_KB (the trace table, its CSV text and the
   engine's own row file while it is parsed, rounded up: 20 columns of 17-digit numbers).
+- the neighbour grid, which grows with the box and shrinks with the spheres (a 5 m box of
+  4 mm spheres: 10^9 cells): the reference's linked cells over the box (16 bytes a cell,
+  its cell_head and cell_fill, written whole at every rebuild), LIGGGHTS' bins of half its
+  neighbour cutoff over the whole simulation domain, the box's excursion included
+  (LIGGGHTS_BIN_BYTES of resident memory a bin, bench/bench_memory.py); YADE's
+  InsertionSortCollider sorts bounds and has no grid.
+- the reference's arrays at its start (`reference_allocation_mb`, counted from
+  reference_solver/solver.py: its pair list has room for up to 256 partners a sphere when
+  the sizes differ), which numpy takes in one piece whether or not they are touched:
+  validation refuses a scene whose allocation exceeds the machine's memory.
 A cluster whose nodes are slower, or a scene far from these, is covered by the safety
 factors first and by the retries after; `set-resources` in profiles/slurm replaces an
 estimate outright (ci/slurm/README.md).
@@ -39,6 +49,8 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+
+import numpy as np
 
 from damper_analysis.model.derived import stable_derived
 from damper_analysis.model.scene import Scene
@@ -72,6 +84,12 @@ MEM_SAFETY = 1.5  # RSS is polled (JobAcctGatherFrequency) and peaks between pol
 MIN_MINUTES = 5  # schedulers round small limits badly; a short job still backfills
 MIN_MEM_MB = 500
 ROW_KB = 2.0
+# Resident memory of one LIGGGHTS neighbour bin (bins of half the cutoff d_max + skin over
+# the domain): 9.3-9.9 bytes, from the peak RSS of one sphere in boxes of 0.3 and 0.4 m
+# less a 0.05 m box's (bench/bench_memory.py; LIGGGHTS' own count: 4.5 bytes a bin, its
+# binhead and the mesh's bins beside it).
+LIGGGHTS_BIN_BYTES = 10.0
+REFERENCE_CELL_BYTES = 16  # cell_head and cell_fill, int64 each (reference_solver/solver.py)
 
 
 def _cost(engine: str) -> EngineCost:
@@ -129,15 +147,60 @@ def output_rows(scene: Scene) -> int:
     return math.floor(scene.numerics.duration / scene.numerics.output_interval) + 2
 
 
+def neighbour_cells(scene: Scene, engine: str) -> int:
+    """Cells of the engine's neighbour grid: the reference's linked cells of at least
+    2 r_max + skin over the box, LIGGGHTS' bins of half d_max + skin over its simulation
+    domain; none for YADE (a sort, no grid)."""
+    groups = scene.particles.groups
+    d_max, d_min = max(g.max_diameter for g in groups), min(g.min_diameter for g in groups)
+    if engine == "reference":
+        from reference_solver.solver import SKIN_FRACTION
+
+        cell = d_max * (1 + SKIN_FRACTION)
+        return math.prod(max(1, math.floor(side / cell)) for side in scene.container.inner_size)
+    if engine == "liggghts":
+        from damper_analysis.engines.liggghts.types import domain
+
+        skin = 0.2 * d_min  # engines/liggghts/deck.py
+        half_cut = 0.5 * (d_max + skin)
+        return math.prod(max(1, math.ceil((hi - lo) / half_cut)) for lo, hi in domain(scene, d_max + skin))
+    return 0
+
+
+def grid_mb(scene: Scene, engine: str) -> float:
+    """Memory of the engine's neighbour grid, MB."""
+    per_cell = {"reference": REFERENCE_CELL_BYTES, "liggghts": LIGGGHTS_BIN_BYTES}.get(engine, 0.0)
+    return per_cell * neighbour_cells(scene, engine) / 2**20
+
+
+def reference_allocation_mb(scene: Scene, threads: int = 1) -> float:
+    """What the reference solver allocates at its start, MB, counted from
+    reference_solver/solver.py: per sphere its state and its wall contacts, per pair slot
+    (n x max partners) the Verlet list, its records and history, per cell the grid."""
+    from reference_solver.kernels import NCONST, NLOAD, NREC
+    from reference_solver.solver import _max_contacts_per_row
+
+    groups = scene.particles.groups
+    n = scene.particles.count
+    radii = [g.max_diameter / 2 for g in groups] + [g.min_diameter / 2 for g in groups]
+    cap = n * _max_contacts_per_row(np.array(radii))
+    friction = scene.effects.friction
+    per_slot = 8 * (2 + NREC + NCONST + 2 + 2) + 1 + (48 if friction else 0) + (8 * NLOAD if threads > 1 else 0)
+    per_sphere = 8 * (9 * 3 + 12) + 6 * (1 + 8 * NREC) + (144 if friction else 0)  # state, copies, walls
+    cells = REFERENCE_CELL_BYTES * neighbour_cells(scene, "reference")
+    return (cap * per_slot + n * per_sphere + cells) / 2**20
+
+
 def run_mem_mb(scene: Scene, engine: str, attempt: int = 1, *, ranks: int = 1) -> int:
-    """Slurm --mem of one run's job, MB: (base + per particle + per output row + per
-    extra rank) x safety, at least MIN_MEM_MB, x 2 per retry."""
+    """Slurm --mem of one run's job, MB: (base + per particle + per output row + the
+    neighbour grid + per extra rank) x safety, at least MIN_MEM_MB, x 2 per retry."""
     _check(attempt, ranks)
     c = _cost(engine)
     mb = (
         c.base_mb
         + c.particle_kb * scene.particles.count / 1024
         + ROW_KB * output_rows(scene) / 1024
+        + grid_mb(scene, engine)
         + c.rank_mb * (ranks - 1)
     )
     return max(MIN_MEM_MB, math.ceil(MEM_SAFETY * mb)) * retry_factor(attempt)

@@ -18,7 +18,7 @@ import os
 from damper_analysis.engines import ENGINES, get_engine, unsupported
 from damper_analysis.model.derived import Derived, stable_derived
 from damper_analysis.model.scene import Scene, SceneError
-from damper_analysis.studies.resources import output_rows, run_mem_mb
+from damper_analysis.studies.resources import neighbour_cells, output_rows, reference_allocation_mb, run_mem_mb
 
 MEMORY_LIMIT_ENV = "DAMPER_MEMORY_LIMIT_GB"
 
@@ -39,9 +39,15 @@ def memory_limit_mb() -> float:
 
 def memory_estimate_mb(scene: Scene, engine: str | None = None, options: dict | None = None) -> float:
     """Estimated peak memory of one run with these options, MB (the cheapest engine's
-    without an engine)."""
+    without an engine): the resident estimate with the neighbour grid, or for the reference
+    what it allocates at its start if that is more (numpy takes it in one piece)."""
     engines = [engine] if engine else list(ENGINES)
-    return min(run_mem_mb(scene, e, ranks=get_engine(e).ranks(options or {})) for e in engines)
+
+    def need(e: str) -> float:
+        mb = float(run_mem_mb(scene, e, ranks=get_engine(e).ranks(options or {})))
+        return max(mb, reference_allocation_mb(scene)) if e == "reference" else mb
+
+    return min(need(e) for e in engines)
 
 
 def check_memory(scene: Scene, engine: str | None = None, options: dict | None = None) -> None:
@@ -50,10 +56,17 @@ def check_memory(scene: Scene, engine: str | None = None, options: dict | None =
         who = f"on {engine}" if engine else "on any engine"
         raise SceneError(
             f"the scene needs about {need / 1024:.3g} GB of memory {who} "
-            f"({scene.particles.count} spheres, {output_rows(scene)} output rows), above the limit of "
+            f"({scene.particles.count} spheres, {output_rows(scene)} output rows, "
+            f"{_cells(scene, engine)} neighbour-grid cells), above the limit of "
             f"{limit / 1024:.3g} GB (this machine's memory, or {MEMORY_LIMIT_ENV}); "
-            "use fewer spheres or fewer output rows (numerics.output_interval)"
+            "use fewer spheres, fewer output rows (numerics.output_interval) or a smaller box "
+            "for the spheres' size"
         )
+
+
+def _cells(scene: Scene, engine: str | None) -> str:
+    counts = {e: neighbour_cells(scene, e) for e in ([engine] if engine else ENGINES)}
+    return ", ".join(f"{n:.3g} ({e})" for e, n in counts.items())
 
 
 def validate(scene: Scene, engine: str | None = None, options: dict | None = None) -> Derived:

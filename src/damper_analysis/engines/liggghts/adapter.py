@@ -28,6 +28,7 @@ from damper_analysis.engines.base import (
     EVERY_EFFECT,
     HERTZ_MINDLIN,
     MAX_OVERLAP,
+    MAX_WORKERS,
     TIMEOUT,
     Capabilities,
     EngineError,
@@ -140,7 +141,7 @@ class LiggghtsEngine(ProcessEngine):
     log_name = LOG
     error_markers = ERROR_MARKERS
     options = (
-        Option("mpi", int, 1, "MPI processes (mpirun -np N)", minimum=1, stage="run"),
+        Option("mpi", int, 1, "MPI processes (mpirun -np N)", minimum=1, maximum=MAX_WORKERS, stage="run"),
         DUMP,
         DUMP_INTERVAL,
         Option("static_mesh", bool, False, "diagnostic deck whose mesh does not follow the box (not physical)"),

@@ -24,6 +24,7 @@ from damper_analysis.engines.base import (
     DUMP_INTERVAL,
     EVERY_EFFECT,
     MAX_OVERLAP,
+    MAX_WORKERS,
     TIMEOUT,
     Capabilities,
     EngineError,
@@ -124,7 +125,15 @@ class YadeEngine(ProcessEngine):
     log_name = LOG
     error_markers = ERROR_MARKERS
     options = (
-        Option("threads", int, 1, "OpenMP threads (yade -j; -j2 is slower for ~100 spheres)", minimum=1, stage="run"),
+        Option(
+            "threads",
+            int,
+            1,
+            "OpenMP threads (yade -j; -j2 is slower for ~100 spheres)",
+            minimum=1,
+            maximum=MAX_WORKERS,
+            stage="run",
+        ),
         TIMEOUT,
         MAX_OVERLAP,
         DUMP,
