@@ -175,18 +175,22 @@ def grid_mb(scene: Scene, engine: str) -> float:
 
 def reference_allocation_mb(scene: Scene, threads: int = 1) -> float:
     """What the reference solver allocates at its start, MB, counted from
-    reference_solver/solver.py: per sphere its state and its wall contacts, per pair slot
-    (n x max partners) the Verlet list, its records and history, per cell the grid."""
-    from reference_solver.kernels import NCONST, NLOAD, NREC
+    reference_solver/solver.py (`simulate`'s arrays, 2026-12-25): per pair slot (n x its
+    max partners a sphere) the Verlet list and the pair contacts' columns, per sphere its
+    state and its six wall contacts' columns, per cell the grid. Tangential and rolling
+    columns only when their law part is on; the tests compare it with tracemalloc."""
     from reference_solver.solver import _max_contacts_per_row
 
     groups = scene.particles.groups
     n = scene.particles.count
     radii = [g.max_diameter / 2 for g in groups] + [g.min_diameter / 2 for g in groups]
     cap = n * _max_contacts_per_row(np.array(radii))
-    friction = scene.effects.friction
-    per_slot = 8 * (2 + NREC + NCONST + 2 + 2) + 1 + (48 if friction else 0) + (8 * NLOAD if threads > 1 else 0)
-    per_sphere = 8 * (9 * 3 + 12) + 6 * (1 + 8 * NREC) + (144 if friction else 0)  # state, copies, walls
+    tangential = scene.effects.friction  # its history (shear, old_shear) and columns (cri, crj, fd, fs)
+    rolling = scene.effects.rolling_resistance
+    # Verlet list: pi pj const adj old_pi old_pj active (81 B); pair columns: i j en fnd (48 B)
+    per_slot = 81 + 48 + (48 + 64 if tangential else 0) + (24 if rolling else 0) + (72 if threads > 1 else 0)
+    # state and its copies (264 B), index arrays (64 B), wall contacts: 6 rows of 48 B (+ 64, + 24)
+    per_sphere = 264 + 64 + 6 * (48 + (64 if tangential else 0) + (24 if rolling else 0)) + (144 if tangential else 0)
     cells = REFERENCE_CELL_BYTES * neighbour_cells(scene, "reference")
     return (cap * per_slot + n * per_sphere + cells) / 2**20
 
