@@ -29,7 +29,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from damper_analysis.model.names import check_name
+from damper_analysis.model.names import LONGEST_MADE, check_name
 from damper_analysis.model.overrides import override
 from damper_analysis.model.scene import Scene, load_scene
 from damper_analysis.model.yamlio import load_mapping
@@ -139,6 +139,7 @@ def grid_cases(study: str, grid: Any, common: dict, where: Path) -> dict[str, tu
             "_".join(f"{s}{value_label(v)}" for s, v in zip(short, point)),
             f"study {study!r} in {where}: grid point {list(point)}",
             StudyError,
+            longest=LONGEST_MADE,
         )
         if name in out:
             raise StudyError(f"study {study!r} in {where}: grid values {point} repeat the case name {name!r}")
