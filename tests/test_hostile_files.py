@@ -322,3 +322,16 @@ def test_a_hundred_thousand_workers_are_refused(engine, option, tmp_path, capsys
     refused(capsys, "run", SCENES / "single_drop.yaml", "-e", engine, "-o", tmp_path / "run", option, "100000",
             fragments=["100000 is above 1024"])  # fmt: skip
     assert not (tmp_path / "run").exists()
+
+
+def test_a_set_key_3000_parts_deep_is_refused(capsys):
+    # it ran out of Python's recursion (an internal error)
+    refused(
+        capsys, "check", BASELINE, "--set", ".".join(["a"] * 3000) + "=1", fragments=["3000 levels deep, at most 64"]
+    )
+
+
+def test_an_infinite_memory_ceiling_is_refused(monkeypatch, capsys):
+    # DAMPER_MEMORY_LIMIT_GB=1e400 is inf: it switched the memory check off
+    monkeypatch.setenv("DAMPER_MEMORY_LIMIT_GB", "1e400")
+    refused(capsys, "check", BASELINE, fragments=["DAMPER_MEMORY_LIMIT_GB", "finite number of GB"])

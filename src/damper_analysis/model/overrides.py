@@ -23,6 +23,11 @@ class OverrideError(ValueError):
     """An override that cannot be applied; the message names the key."""
 
 
+# A dotted key deeper than this is refused (a 3,000-part `--set a.a.a...` ran out of
+# Python's recursion); a scene nests 4 deep (model/yamlio.py MAX_DEPTH holds for files).
+MAX_KEY_DEPTH = 64
+
+
 def _index(key: Any) -> int | None:
     if isinstance(key, bool):
         return None
@@ -48,6 +53,9 @@ def override(base: Any, extra: dict, *, keep_removals: bool = False, where: str 
         return _override_list(base, extra, keep_removals, where)
     out = dict(base or {})
     for key, value in extra.items():
+        depth = (where.count(".") + 1 if where else 0) + (key.count(".") + 1 if isinstance(key, str) else 1)
+        if depth > MAX_KEY_DEPTH:
+            raise OverrideError(f"override {str(key)[:40]}...: {depth} levels deep, at most {MAX_KEY_DEPTH}")
         if isinstance(key, str) and "." in key:
             head, rest = key.split(".", 1)
             key, value = head, {rest: value}

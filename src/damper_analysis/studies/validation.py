@@ -13,6 +13,7 @@ DAMPER_MEMORY_LIMIT_GB when set (e.g. to plan on a small login node for large no
 
 from __future__ import annotations
 
+import math
 import os
 
 from damper_analysis.engines import ENGINES, get_engine, unsupported
@@ -31,8 +32,8 @@ def memory_limit_mb() -> float:
             gb = float(text)
         except ValueError:
             raise SceneError(f"{MEMORY_LIMIT_ENV}={text!r}: must be a number of GB") from None
-        if not gb > 0:
-            raise SceneError(f"{MEMORY_LIMIT_ENV}={text!r}: must be a number of GB > 0")
+        if not (gb > 0 and math.isfinite(gb)):  # inf would switch the check off
+            raise SceneError(f"{MEMORY_LIMIT_ENV}={text!r}: must be a finite number of GB > 0")
         return gb * 1024
     return os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES") / 2**20
 
