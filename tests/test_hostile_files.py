@@ -87,7 +87,8 @@ def test_a_hypothesis_set_named_out_of_the_tree_is_refused(tmp_path):
     raw["paper"] = str(PAPER)
     raw["sets"] = {"../../../tmp/x": raw["sets"]["today"]}
     path = _write(tmp_path, "h.yaml", yaml.safe_dump(raw))
-    with pytest.raises(StudyError, match=r"sets\.\.\./\.\./\.\./tmp/x: .* holds a path separator"):
+    # the file, then the field (pydantic's location of a key) and why
+    with pytest.raises(StudyError, match=r"h\.yaml:\n  sets\.\.\./\.\./\.\./tmp/x\.\[key\]: .* holds a path separator"):
         load_hypotheses(path)
 
 
