@@ -196,7 +196,14 @@ def test_a_second_real_run_into_a_running_ones_folder_is_refused(tmp_path):
     # the folder, which it goes on with. The first would run 20 s of the drop (68 million
     # steps, about 40 s); it is stopped once the second has been refused.
     cmd = [DAMPER, "run", str(DROP), "-e", "reference", "-o", str(tmp_path / "run"), "-q"]
-    first = subprocess.Popen([*cmd, "--set", "numerics.duration=20"], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    # SIGINT as a terminal's: a test run in the background (`cmd &`) inherits it ignored,
+    # and the in-process reference engine would then finish its 20 s
+    first = subprocess.Popen(
+        [*cmd, "--set", "numerics.duration=20"],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
+    )
     try:
         while not (tmp_path / "run" / "run_scene.yaml").exists():  # written under the lock
             assert first.poll() is None, first.communicate()[1]
