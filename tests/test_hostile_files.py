@@ -252,9 +252,9 @@ def _tiny_config(**changes) -> dict:
 @pytest.mark.security
 @pytest.mark.slow
 def test_planning_refuses_names_out_of_the_tree_and_a_key_twice(tmp_path):
-    # A hypothesis set and a stability case named out of the results tree, and the
-    # config's own key given twice (Snakemake's loader kept the last): each fails the plan
-    # naming the file, and nothing is written.
+    # A hypothesis set and a stability case named out of the results tree, the config's
+    # own key given twice (Snakemake's loader kept the last) and an alias bomb in it: each
+    # fails the plan naming the file, and nothing is written.
     hyp = yaml.safe_load((ROOT / ".test" / "config" / "studies" / "hypotheses.yaml").read_text())
     hyp["paper"] = str(ROOT / ".test" / "config" / "studies" / hyp["paper"])
     hyp["sets"] = {"../../../tmp/x" if i == 0 else k: v for i, (k, v) in enumerate(hyp["sets"].items())}
@@ -279,6 +279,13 @@ def test_planning_refuses_names_out_of_the_tree_and_a_key_twice(tmp_path):
     out = _plan(work, yaml.safe_dump(_tiny_config()) + "seeds: [1, 2]\n")
     text = out.stdout + out.stderr
     assert out.returncode != 0 and "config.yaml" in text and "key 'seeds' given twice" in text, text[-3000:]
+    # an alias bomb in the config file: Snakemake's loader takes it (aliases share one
+    # object); the schema's walk would expand it. Refused from its node graph first.
+    work = tmp_path / "bomb"
+    work.mkdir()
+    out = _plan(work, yaml.safe_dump(_tiny_config()) + billion_laughs())
+    text = out.stdout + out.stderr
+    assert out.returncode != 0 and "config.yaml" in text and "an alias bomb" in text, text[-3000:]
 
 
 # -- report pages escape what they print ---------------------------------------------------------
