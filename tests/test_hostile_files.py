@@ -14,6 +14,7 @@ Each refusal is one line (exit code 2 from `damper`), no traceback, nothing writ
 
 from __future__ import annotations
 
+import re
 import subprocess
 import sys
 import time
@@ -343,3 +344,20 @@ def test_an_infinite_memory_ceiling_is_refused(monkeypatch, capsys):
     # DAMPER_MEMORY_LIMIT_GB=1e400 is inf: it switched the memory check off
     monkeypatch.setenv("DAMPER_MEMORY_LIMIT_GB", "1e400")
     refused(capsys, "check", BASELINE, fragments=["DAMPER_MEMORY_LIMIT_GB", "finite number of GB"])
+
+
+# -- the list of kinds (docs/hostile.md) ----------------------------------------------------------
+
+
+def test_every_test_docs_hostile_cites_exists():
+    # docs/hostile.md names the test that holds each kind; a renamed or removed test must
+    # not leave the page citing it. `::name` alone is a test of the file last named.
+    text = (ROOT / "docs" / "hostile.md").read_text()
+    cited, current = [], None
+    for file, name in re.findall(r"`(?:(tests/[\w/]+\.py))?::(\w+)(?:\[[^\]]*\])?`", text):
+        current = file or current
+        assert current is not None, name
+        cited.append((current, name))
+    assert len(cited) > 60, len(cited)
+    missing = [f"{f}::{n}" for f, n in cited if not re.search(rf"^\s*def {n}\(", (ROOT / f).read_text(), re.MULTILINE)]
+    assert not missing, missing
