@@ -25,6 +25,7 @@ from pathlib import Path
 
 import pytest
 from conftest import ROOT, SCENES
+from test_hostile import damper, refused  # one line on stderr, the exit code, nothing on stdout
 
 import reference_solver
 from damper_analysis import cli
@@ -32,20 +33,6 @@ from damper_analysis import cli
 DROP = SCENES / "single_drop.yaml"
 BASELINE = SCENES / "baseline.yaml"
 DAMPER = str(Path(sys.executable).with_name("damper"))
-
-
-def damper(capsys, *argv) -> tuple[int, str, str]:
-    code = cli.main([str(a) for a in argv])
-    out, err = capsys.readouterr()
-    return code, out, err
-
-
-def refused(capsys, code: int, *argv, fragments=()) -> str:
-    got, _, err = damper(capsys, *argv)
-    assert got == code and err.startswith("damper: ") and err.count("\n") == 1 and "Traceback" not in err, err
-    for f in fragments:
-        assert f in err, f"{f!r} not in {err!r}"
-    return err
 
 
 @pytest.fixture(scope="module")
