@@ -26,11 +26,14 @@ import yaml
 from conftest import ROOT, SCENES
 
 from damper_analysis import cli
+from damper_analysis.model.materials import library
 from damper_analysis.model.names import check_name
+from damper_analysis.model.scene import load_scene
 from damper_analysis.model.yamlio import MAX_BYTES, YamlError, check_limits, parse_yaml
+from damper_analysis.studies import forced, stability
 from damper_analysis.studies.hypotheses import load_hypotheses
 from damper_analysis.studies.stability import load_cases
-from damper_analysis.studies.tables import StudyError, study_table
+from damper_analysis.studies.tables import StudyError, read_calibration, study_table
 
 BASELINE = SCENES / "baseline.yaml"
 HYPOTHESES = ROOT / "config" / "studies" / "hypotheses.yaml"
@@ -163,6 +166,27 @@ def test_an_alias_bomb_is_refused_before_it_costs_memory(tmp_path, capsys):
     seconds, (_, peak) = time.process_time() - start, tracemalloc.get_traced_memory()
     tracemalloc.stop()
     assert peak < 20e6 and seconds < 5, (peak, seconds)  # measured: ~1 MB, well under 0.1 s of CPU
+
+
+# every file the package reads, each through the strict loader and its limits (the planning's
+# config files: test_planning_refuses_names_out_of_the_tree_and_a_key_twice)
+LOADERS = {
+    "scene": load_scene,
+    "material library": library,
+    "case table": study_table,
+    "hypothesis study": load_hypotheses,
+    "stability study": stability.load_study,
+    "forced study": forced.load_study,
+    "calibration file": read_calibration,
+}
+
+
+@pytest.mark.security
+@pytest.mark.parametrize("what", LOADERS)
+def test_every_input_file_refuses_an_alias_bomb_naming_the_file(what, tmp_path):
+    path = _write(tmp_path, "bomb.yaml", billion_laughs())
+    with pytest.raises(ValueError, match=r"bomb\.yaml.*an alias bomb"):  # each loader's own error (ValueErrors)
+        LOADERS[what](path)
 
 
 @pytest.mark.security
