@@ -13,6 +13,7 @@ from conftest import SCENES
 from damper_analysis.engines import get_engine
 from damper_analysis.model.scene import load_scene
 from damper_analysis.results.divergence import difference
+from damper_analysis.results.regression import ORDER_BOUNDS, power_law
 from damper_analysis.results.trace import Trace
 from damper_analysis.studies.accuracy_deterministic import (
     Setting,
@@ -50,7 +51,7 @@ def bed_runs(tmp_path_factory):
     base = load_scene(SCENES / "baseline.yaml", {"container": {"damper": 0.59}})
     pos, moved = bed_positions(base)
     runs = {}
-    for name, f in [("f0.05", 0.05), ("f0.1", 0.1), ("again", 0.1), ("f0.2", 0.2), ("f0.4", 0.4)]:
+    for name, f in [("f0.05", 0.05), ("f0.1", 0.1), ("again", 0.1), ("f0.2", 0.2), ("f0.4", 0.4), ("f0.8", 0.8)]:
         setting = load_scene(
             SCENES / "baseline.yaml", {"container": {"damper": 0.59}, "numerics": {"timestep_fraction": f}}
         )
@@ -80,9 +81,15 @@ def test_difference_shrinks_with_the_step(bed_runs):
     # (measured x3.0 from 0.1 to 0.4; the error's order ~1 with a scatter from where each
     # contact's start falls in a step: 0.4 was below 0.2 for the first 0.7 ms)
     assert 0 < err["f0.1"] < err["f0.4"] / 2
-    assert err["f0.4"] < 1e-6  # of the release amplitude: resolved far below 1e-4
-    assert summary["horizon"] >= DURATION  # the step still shows in the error at 1 ms
-    assert summary["orders"][f"{DURATION:g}"]["box"]["p_low"] > 0
+    assert err["f0.1"] < err["f0.2"] < err["f0.4"] < err["f0.8"]  # ordered by the step at 1 ms
+    assert err["f0.8"] < 1e-6  # of the release amplitude: resolved far below 1e-4
+    # The errors (measured 2.5, 4.6, 7.4, 15e-8) rise as f^0.8 on a log-log line, resolved
+    # above 0; against the finest run's own error, a (f^p - 0.05^p), the order is not
+    # resolved on 4 steps (p 0.34, 95 % regression t-CI [0.05, 1.01], n = 4), so no step
+    # horizon is claimed here: the comparison reports what it can resolve.
+    line = power_law(np.array([0.1, 0.2, 0.4, 0.8]), err[["f0.1", "f0.2", "f0.4", "f0.8"]].to_numpy())
+    assert 0.5 < line.p.low and line.p.high < 1.5
+    assert summary["orders"][f"{DURATION:g}"]["box"]["p_low"] >= ORDER_BOUNDS[0]
 
 
 def _synthetic(fraction: float, order: float, t: np.ndarray) -> Trace:

@@ -177,13 +177,14 @@ def energy_in_periods(trace: Trace, periods: float = 3.0) -> float:
 
 
 def step_horizon(errors: Mapping[float, Difference], finest: float, times: np.ndarray, level: float = 0.95) -> float:
-    """How long the difference still tells the step: the last of `times` up to which, at
-    every one of them, the box errors of the stiff steps (keys: step fractions; each run's
-    difference from the run at `finest`) rise with the step, the order p of a power law
-    a (f^p - finest^p) fitted to them having its `level` interval above 0. Past it chaos
-    has mixed the runs (a 0.4 step's error can be below a 0.2 step's), and what is left is
-    a question for the ensemble of seeds. 0 if the first time is already past it."""
-    last = 0.0
+    """How long the difference still tells the step: the last of `times` in the first
+    stretch of them at which the box errors of the stiff steps (keys: step fractions; each
+    run's difference from the run at `finest`) rise with the step, the order p of a power
+    law a (f^p - finest^p) fitted to them having its `level` interval above 0. The stretch
+    may start late: in the first ~0.7 ms where each contact's onset falls within a step
+    scatters the errors (a 0.4 step's below a 0.2 step's). Past it chaos has mixed the runs,
+    and what is left is a question for the ensemble of seeds. 0 if no time resolves it."""
+    last, started = 0.0, False
     for t in times:
         e = np.array([errors[f].box_at(t) for f in errors])
         if np.any(e <= 0):
@@ -191,9 +192,10 @@ def step_horizon(errors: Mapping[float, Difference], finest: float, times: np.nd
         law = power_law(np.array(list(errors)), e, level, x0=finest)
         # against a finer run the order is sought in ORDER_BOUNDS: an interval reaching its
         # lower end is not above 0
-        if law.p.low <= ORDER_BOUNDS[0] * (1 + 1e-9):
+        if law.p.low > ORDER_BOUNDS[0] * (1 + 1e-9):
+            started, last = True, float(t)
+        elif started:
             break
-        last = float(t)
     return last
 
 
