@@ -104,13 +104,22 @@ def test_liggghts_bins_are_counted(tmp_path):
     assert estimate == pytest.approx(grown, rel=0.3), (estimate, grown)
 
 
+# the baseline's 70 spheres in a 5 m box (it tried 12.6 GiB); 1 um spheres in the baseline's
+# box, a short run (it asked for 219 TiB): 3.9e5 GB estimated on the reference
+HUGE_GRIDS = {
+    "box_5m": ["container.inner_size=[5, 5, 5]"],
+    "sphere_1um": ["particles.diameter=1.0e-6", "numerics.duration=0.01", "numerics.settling_time=0.001"],
+}
+
+
 @pytest.mark.security
+@pytest.mark.parametrize("grid", HUGE_GRIDS)
 @pytest.mark.parametrize("engine,gb", [("reference", 30), ("liggghts", 100)])
-def test_a_huge_box_for_its_spheres_is_refused_before_anything_is_allocated(engine, gb, tmp_path, capsys):
-    box = "container.inner_size=[5, 5, 5]"
+def test_a_huge_box_for_its_spheres_is_refused_before_anything_is_allocated(engine, gb, grid, tmp_path, capsys):
+    sets = [a for s in HUGE_GRIDS[grid] for a in ("--set", s)]
     for argv in (["check", SCENES / "baseline.yaml", "-e", engine],
                  ["run", SCENES / "baseline.yaml", "-e", engine, "-o", tmp_path / "run"]):  # fmt: skip
-        code = cli.main([str(a) for a in [*argv, "--set", box]])
+        code = cli.main([str(a) for a in [*argv, *sets]])
         err = capsys.readouterr().err
         assert code == 2 and "neighbour-grid cells" in err and "GB of memory" in err, err
         assert float(err.split("needs about ")[1].split(" GB")[0]) > gb
