@@ -2,24 +2,30 @@
 # with overrides; `ci` gives the shortened run used in the test suite (tests/stability),
 # the pipeline's stability target runs the full `numerics`. SI units.
 # Every case must show: no NaN, no particle outside the box, max overlap / radius below
-# `max_overlap_ratio`, total energy never above E0 + work input (+ tolerance), and the
-# energy-balance residual below `balance_tolerance` of E0 + work input.
+# `max_overlap_ratio`, total energy never above E0 + work input by more than
+# `gain_tolerance` of it, and the energy-balance residual below `balance_tolerance` of
+# E0 + work input. The gain has its own bound: an engine whose tallies earn it a looser
+# balance bound must still not create energy.
 # `engines` (default all three) are the engines a case runs on. `per_engine: {engine: ...}`
 # (in defaults and in a case, merged key by key, the case's winning) replaces
-# max_overlap_ratio / balance_tolerance on that engine, and its `ci` is merged over the
+# max_overlap_ratio / balance_tolerance / gain_tolerance on that engine, and its `ci` is merged over the
 # case's `ci` for that engine's test run (a slow engine's shorter run).
 base_scene: ../scenes/baseline.yaml
 defaults:
   max_overlap_ratio: 0.05   # 5 % of the radius: beyond that Hertz's small-strain theory no longer holds
   balance_tolerance: 1.0e-3 # the reference solver's tallies are exact to O(dt^2)
+  # a gain of energy is what an instability looks like first: measured 0 in every
+  # dissipative case on every engine (ci runs, one seed each); bounded by the reference's own
+  # balance tolerance, so no engine may create more energy than those tallies can be off
+  gain_tolerance: 1.0e-3
   ci: {numerics.duration: 0.03, numerics.settling_time: 0.05}
   per_engine:
-    # YADE's residual is its O(dt) tally error (Law2 counts dissipation with the velocity
-    # half a step before the kick; stored energies use half-step velocities): measured up to
-    # 1.25 % of E0 + work input in the ci runs at 0.1 of the critical step (violent forcing,
-    # 72 % of it dissipated), 0.69 % at half that step. Dissipation never exceeds E0 + work.
-    # First order verified: halving the step halves it (tests/stability, step_near_limit: 2.1x).
-    yade: {balance_tolerance: 3.0e-2}
+    # YADE's tallies are second order (its mid-step pass, templates/yade/midstep.py.j2, adds
+    # the half-step term Law2 leaves out; tests/stability: halving the step divides the
+    # residual by 4). Measured in the ci runs at 0.1 of the critical step, one seed each:
+    # ceramic 6.5e-6, resin 2.4e-5, lead 4.8e-5, mixed 7.0e-6, large 3.5e-5, violent forcing
+    # 2.4e-4 (72 % of E0 + work dissipated). 3e-3 is ~10x the worst.
+    yade: {balance_tolerance: 3.0e-3}
     # LIGGGHTS closes its contact dissipation from the balance: its residual proves nothing
     # (tests use violations(balance=False)); the energy-excess check keeps the defaults.
 cases:
@@ -80,9 +86,9 @@ cases:
     why: "a time step at 0.9 of the stability limit"
     overrides: {numerics.timestep_fraction: 0.9}
     balance_tolerance: 2.0e-2  # accurate to O(dt^2) only: few steps per contact at 0.9
-    # YADE's O(dt) tally error at 9x the step of the other cases (4 steps per contact):
-    # 9 x the 1.7 % of the dissipated energy at 0.1 = 15 %; measured 10.8 % of E0 (full run)
-    per_engine: {yade: {balance_tolerance: 0.15}}
+    # YADE's second-order tallies at 9x the step of the other cases (4 steps per contact):
+    # measured 9.9e-4 in the ci run (0.9-1.1e-3 in tests/stability's order test); ~10x of it
+    per_engine: {yade: {balance_tolerance: 1.0e-2}}
   long_conservative:
     why: "e = 1, mu = 0, no damper over a long run; energy drift must stay bounded"
     scene: ../scenes/conservative.yaml
@@ -93,7 +99,10 @@ cases:
     overrides: {numerics.duration: 0.5, numerics.timestep_fraction: 0.05}
     ci: {numerics.duration: 0.2, numerics.timestep_fraction: 0.1}
     balance_tolerance: 1.0e-4
-    # nothing dissipates: YADE's residual is its half-step sampling of kinetic against
-    # contact energy, 8.3e-4 (excess 5.9e-4) at 0.1 of the critical step, 6.0e-4 (1.9e-4) at 0.05,
-    # over the 0.2 s ci run; the full 0.5 s run reaches 2.6e-3 (the reference 6.2e-4 against 1e-4)
-    per_engine: {yade: {balance_tolerance: 2.0e-3, ci: {numerics.duration: 0.1}}}  # one box period on YADE
+    # nothing dissipates, so a drift upwards is a gain: held to the balance's 1e-4 (LIGGGHTS'
+    # excess 3.7e-5 in the ci run, the reference's 5.8e-5 over the full run)
+    gain_tolerance: 1.0e-4
+    # YADE's residual here is its half-step sampling of kinetic against contact energy:
+    # measured 3.0e-4 (excess 3.0e-4, the same drift) over its 0.1 s ci run; ~10x of it. (Before
+    # the mid-step pass: 8.3e-4 over 0.2 s; the full 0.5 s run reached 2.6e-3.)
+    per_engine: {yade: {balance_tolerance: 3.0e-3, gain_tolerance: 3.0e-3, ci: {numerics.duration: 0.1}}}  # one box period on YADE

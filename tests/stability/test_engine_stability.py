@@ -14,7 +14,8 @@ What the residual means differs by engine (see each sidecar's columns_doc):
   excess over E0 + work input still is.
 - YADE tallies every mechanism itself (Law2 normDampDissip, shearDampDissip,
   frictionDissipation; the damper and input work in the script), so its residual is a real
-  check, bounded by its O(dt) tally error: per_engine.yade.balance_tolerance.
+  check, bounded by its second-order tallies: per_engine.yade.balance_tolerance; an
+  energy gain has its own bound (gain_tolerance) on every engine.
 
 Budget about 120 s on 2 cores. dense_fill is left out on YADE: 400 spheres in sustained
 contact cost it ~60 s even in the ci variant (LIGGGHTS: ~10 s); the pipeline's stability
@@ -125,6 +126,19 @@ def test_a_missing_or_unreadable_overlap_fails_the_checks_loudly():
     assert any("non-finite" in v for v in nan) and any("max_overlap_ratio" in v for v in nan)
     over = violations(_stable_trace(max_overlap_ratio=np.full(5, 2 * case.max_overlap_ratio)), case)
     assert len(over) == 1 and "exceeds" in over[0]
+
+
+def test_an_energy_gain_fails_within_a_loose_balance_bound():
+    # YADE's bound at 0.9 of the step limit is 1e-2 of E0 + work: a run that gains 0.2 % of
+    # its energy stays inside it, and must still fail, on the gain's own bound (1e-3)
+    (case,) = [c.for_engine("yade") for c in CASES if c.name == "step_near_limit"]
+    assert case.gain_tolerance < 2e-3 < case.balance_tolerance
+    gained = _stable_trace(max_overlap_ratio=np.full(5, 0.01), e_part_kin=[1.0, 1.0, 1.0, 1.002, 1.002])
+    assert relative_residual(gained) == pytest.approx(2e-3, rel=1e-3)
+    bad = violations(gained, case)
+    assert len(bad) == 1 and "stored energy exceeds E0 + work input by 0.002" in bad[0], bad
+    lost = _stable_trace(max_overlap_ratio=np.full(5, 0.01), e_part_kin=[1.0, 1.0, 1.0, 0.998, 0.998])
+    assert violations(lost, case) == []  # the same error the other way is the balance's, within 1e-2
 
 
 @pytest.mark.engine

@@ -37,6 +37,9 @@ class StabilityCase:
     ci_overrides: dict
     max_overlap_ratio: float
     balance_tolerance: float
+    # the stored energy's largest excess over E0 + work input, bounded on its own: an engine
+    # whose tallies earn it a loose balance bound must still not create energy
+    gain_tolerance: float
     engines: tuple[str, ...] = field(default=tuple(ENGINES))
     per_engine: dict = field(default_factory=dict)
 
@@ -62,12 +65,14 @@ class PerEngine(Spec):
 
     max_overlap_ratio: Ratio | None = None
     balance_tolerance: Ratio | None = None
+    gain_tolerance: Ratio | None = None
     ci: dict | None = None
 
 
 class Defaults(Spec):
     max_overlap_ratio: Ratio
     balance_tolerance: Ratio
+    gain_tolerance: Ratio
     ci: dict
     per_engine: dict[str, PerEngine] = Field(default_factory=dict)
 
@@ -79,6 +84,7 @@ class CaseSpec(Spec):
     ci: dict | None = None
     max_overlap_ratio: Ratio | None = None
     balance_tolerance: Ratio | None = None
+    gain_tolerance: Ratio | None = None
     engines: list[str] | None = None
     per_engine: dict[str, PerEngine] = Field(default_factory=dict)
 
@@ -144,6 +150,7 @@ def load_study(path: str | Path = STUDY) -> StabilityStudy:
             ci_overrides=c.ci if c.ci is not None else d.ci,
             max_overlap_ratio=c.max_overlap_ratio if c.max_overlap_ratio is not None else d.max_overlap_ratio,
             balance_tolerance=c.balance_tolerance if c.balance_tolerance is not None else d.balance_tolerance,
+            gain_tolerance=c.gain_tolerance if c.gain_tolerance is not None else d.gain_tolerance,
             engines=tuple(c.engines) if c.engines is not None else tuple(ENGINES),
             per_engine=_per_engine(d.per_engine, c.per_engine),
         )
@@ -211,8 +218,8 @@ def violations(trace: Trace, case: StabilityCase, *, balance: bool = True) -> li
     elif not worst <= case.max_overlap_ratio:
         bad.append(f"max overlap {worst:.3g} of the radius exceeds {case.max_overlap_ratio}")
     excess = energy_excess(trace)
-    if excess > case.balance_tolerance:
-        bad.append(f"stored energy exceeds E0 + work input by {excess:.3g} of it (tolerance {case.balance_tolerance})")
+    if excess > case.gain_tolerance:
+        bad.append(f"stored energy exceeds E0 + work input by {excess:.3g} of it (tolerance {case.gain_tolerance})")
     if balance:
         residual = relative_residual(trace)
         if residual > case.balance_tolerance:
@@ -236,6 +243,7 @@ def summary_row(trace: Trace, case: StabilityCase, engine: str) -> dict:
         "balance_residual": relative_residual(trace),
         "balance_checked": balance_checked(engine),
         "tolerance": own.balance_tolerance,
+        "gain_tolerance": own.gain_tolerance,
         "escaped": escaped(trace),
         "steps": trace.meta.get("steps"),
         "wall_seconds": trace.meta.get("wall_seconds"),
