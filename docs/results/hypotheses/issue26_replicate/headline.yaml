@@ -1,11 +1,36 @@
 headline: crossing
 spreads: {}
 cpu_seconds:
-  runs: 280.26000000000005
-  calibrations: 208.07
-  total: 488.33000000000004
-  n_runs: 54
+  runs: 552.4099999999999
+  calibrations: 410.38
+  total: 962.7899999999998
+  n_runs: 108
 calibrations:
+  paper_law_g60:
+    number:
+      value: 0.41019773824393657
+      achieved_decay_time: 0.6922472237685637
+      target_decay_time: 0.7
+      converged: true
+      bracketed: true
+      within_seed_noise: true
+      measure: fit
+    material:
+      value: 0.1352489725190321
+      achieved_decay_time: 1.1005131862410291
+      target_decay_time: 1.1
+      converged: true
+      bracketed: true
+      within_seed_noise: true
+      measure: fit
+    size:
+      value: 0.03125
+      achieved_decay_time: 1.8710779635019494
+      target_decay_time: 1.5
+      converged: false
+      bracketed: true
+      within_seed_noise: true
+      measure: fit
   paper_law_coulomb:
     number:
       value: 0.5560659733895492
