@@ -103,6 +103,19 @@ def pytest_collection_modifyitems(config, items):
             item.add_marker(pytest.mark.xdist_group(find(names[0])))
 
 
+def drawn_png(path: Path) -> bool:
+    """Whether `path` is a PNG that decodes to a drawn figure: at least 300 x 200 pixels and
+    more than 16 colours (an empty or blank canvas has one or two). What a figure shows is
+    tested on its function (tests/test_figures.py); this says the pipeline wrote one."""
+    import matplotlib.image
+    import numpy as np
+
+    image = matplotlib.image.imread(path)
+    height, width = image.shape[:2]
+    colours = np.unique(image.reshape(height * width, -1), axis=0)
+    return width >= 300 and height >= 200 and len(colours) > 16
+
+
 # --- fixtures -------------------------------------------------------------------------------------
 
 

@@ -12,6 +12,7 @@ from pathlib import Path
 import pandas as pd
 import pytest
 import yaml
+from conftest import drawn_png
 
 from damper_analysis import GRAVITY
 from damper_analysis.studies.forced import ForcedStudyError, load_study
@@ -115,7 +116,7 @@ def test_tiny_forced_study_on_every_engine(tiny_pipeline):
     tmp_path = tiny_pipeline
     runs = pd.read_csv(tmp_path / "results" / "forced" / "runs.csv")
     assert len(runs) == 2 * 3 and set(runs["engine"]) == {"reference", "liggghts", "yade"}
-    assert (tmp_path / "results" / "report" / "forced_response.png").stat().st_size > 10_000
+    assert drawn_png(tmp_path / "results" / "report" / "forced_response.png")
     low, high = runs[runs["gamma"] == 0.1], runs[runs["gamma"] == 2.0]
     # 12 spheres on a floor that holds ~60: each rolls alone at Gamma = 0.1 < 3.5 mu, so the
     # fill's effective mass is 2/7 of its mass (measured 0.28653 on all three, 2.8e-3 above
@@ -145,4 +146,4 @@ def test_tiny_forced_study_on_every_engine(tiny_pipeline):
     assert filled["amplitude"].to_numpy() == pytest.approx(filled["amplitude"].iloc[0], rel=2e-3)
     reduction = pd.read_csv(tmp_path / "results" / "summary" / "forced_amplitude_reduction.csv")
     assert set(reduction["engine"]) == {"reference", "liggghts", "yade"}
-    assert (tmp_path / "results" / "report" / "forced_frequency_response.png").stat().st_size > 10_000
+    assert drawn_png(tmp_path / "results" / "report" / "forced_frequency_response.png")

@@ -10,7 +10,7 @@ import math
 import numpy as np
 import pandas as pd
 import pytest
-from conftest import SCENES
+from conftest import SCENES, drawn_png
 
 from damper_analysis import cli
 from damper_analysis.engines import get_engine
@@ -39,7 +39,7 @@ def test_the_runs_own_trace_in_mm_and_ms_gives_the_runs_metrics(run, tmp_path, c
     pd.DataFrame({"t [ms]": 1e3 * t["t"], "x [mm]": 1e3 * t["box_x"]}).to_csv(path, index=False)
     png = tmp_path / "overlay.png"
     code, out, err = damper(capsys, "metrics", run, "--measured", path, "--plot", png, "--json")
-    assert code == 0 and png.stat().st_size > 10_000 and "plot:" in err
+    assert code == 0 and drawn_png(png) and "plot:" in err
     data = json.loads(out)
     assert data["measured"]["quantity"] == "displacement"
     # equal but for the mm/ms round trip's last bits (amplified in the fit's extrapolation)

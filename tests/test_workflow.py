@@ -15,7 +15,7 @@ from pathlib import Path
 import pandas as pd
 import pytest
 import yaml
-from conftest import ROOT, SNAKEMAKE, TINY, in_ci, snakemake
+from conftest import ROOT, SNAKEMAKE, TINY, drawn_png, in_ci, snakemake
 
 from damper_analysis.studies.tables import study_table
 
@@ -280,7 +280,7 @@ def test_tiny_pipeline_accuracy_table_and_recommendation(tiny):
     assert det["finest"].sum() == 1 and (det.loc[det["finest"], "fraction"] < 0.03).all()
     assert math.isfinite(rec["orders"]["reference"])
     for name in ("accuracy.png", "accuracy_rates.png", "accuracy_deterministic.png"):
-        assert (tiny / "results" / "plots" / name).stat().st_size > 10_000
+        assert drawn_png(tiny / "results" / "plots" / name)
 
 
 def _mini(work: Path, cases: dict, engines=("reference",)) -> Path:
