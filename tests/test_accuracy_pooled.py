@@ -91,3 +91,18 @@ def test_an_order_the_runs_cannot_identify_falls_back_to_first_order():
     _, _, fits = study_tables(r, ("timestep", "f010"), {}, [0.01])
     assert fits["reference/decay_time"]["order"] == 1.0
     assert fits["reference/decay_time"]["order_from"].startswith("assumed first order")
+
+
+def test_a_target_only_the_yardstick_holds_names_the_cheapest_within_and_its_seeds():
+    # true errors f020 +1.5 %, E0p1_f020 +0.5 % (a = 0.15, b = -1 %) on 3 seeds of 2 % noise:
+    # f020 is not shown within 1 %, E0p1_f020 lies within it but is not shown to
+    r = runs(a=0.15, b=-0.01, noise=0.02, seeds=3)
+    settings, recs, _ = study_tables(r, ("timestep", "f010"), {"reference": 1.0}, [0.01])
+    rec = recs[(recs["engine"] == "reference") & (recs["measure"] == "decay_time")].iloc[0]
+    assert rec["converged"] and rec["setting"] == "timestep/f010"
+    w = rec["cheapest_within"]
+    assert w["setting"] == "softening/E0p1_f020"
+    row = settings[(settings["engine"] == "reference") & (settings["measure"] == "decay_time")]
+    row = row.set_index("case").loc["E0p1_f020"]
+    assert abs(row["error"]) < 0.01 and row["verdict_0.01"] == "unresolved"
+    assert w["seeds_to_resolve"] > 3  # more than were run

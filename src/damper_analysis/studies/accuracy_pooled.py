@@ -196,6 +196,19 @@ def recommend(table: pd.DataFrame, targets: Sequence[float]) -> list[dict]:
         }
         if not resolved:
             rec["seeds_to_resolve"] = seeds_to_resolve(r.to_dict(), t)
+        if rec["converged"]:
+            # only the yardstick holds it: the cheapest setting whose estimate lies within
+            # the target, and the seeds per setting that would show it
+            within = by_cost[(~by_cost["converged"]) & (by_cost["error"].abs() < t)]
+            if len(within):
+                w = within.iloc[0]
+                rec["cheapest_within"] = {
+                    "setting": f"{w['study']}/{w['case']}",
+                    "seconds": float(w["seconds"]),
+                    "interval": w["interval"],
+                    "bound": float(w["bound"]),
+                    "seeds_to_resolve": seeds_to_resolve(w.to_dict(), t),
+                }
         out.append(rec)
         previous = rec
     return out
@@ -314,7 +327,15 @@ def summary_markdown(
                 x = r.iloc[0]
                 name = labels.get(x["setting"], x["setting"])
                 if x.get("converged"):
-                    cells.append(f"only the converged {name}, {x['seconds']:.3g} s")
+                    cell = f"only the converged {name}, {x['seconds']:.3g} s"
+                    w = x.get("cheapest_within")
+                    if isinstance(w, dict):
+                        n = w["seeds_to_resolve"]
+                        cell += (
+                            f" (cheapest estimate within: {labels.get(w['setting'], w['setting'])}, "
+                            f"{w['seconds']:.3g} s, not resolved: ~{n} seeds per setting would show it)"
+                        )
+                    cells.append(cell)
                     continue
                 mark = "resolved" if x["resolved"] else "**not resolved**"
                 cells.append(f"{name}, {x['seconds']:.3g} s, {mark}")
