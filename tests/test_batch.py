@@ -18,7 +18,7 @@ SMALL = [
     *("--set", "particles.count=12"),
     *("--set", "numerics.duration=0.05"),
     *("--set", "numerics.settling_time=0.02"),
-    *("--set", "numerics.output_interval=0.005"),
+    *("--set", "numerics.output_interval=0.004"),  # 25 rows a period of the 10 Hz box: 20 resolve it
 ]
 TIMINGS = {"wall_seconds", "us_per_step", "run_seconds", "run_cpu_seconds", "compile_seconds"}
 

@@ -118,8 +118,7 @@ def _output_folder(path: str, args: argparse.Namespace | None = None) -> Path:
     if not os.access(existing, os.W_OK | os.X_OK):
         raise UsageError(f"--output {path}: {existing} is not writable")
     if args is not None:
-        from damper_analysis.engines import get_engine
-        from damper_analysis.engines.base import known_outputs
+        from damper_analysis.engines import get_engine, known_outputs
 
         get_engine(args.engine).folder(out, force=args.force).check(_inputs(args), known_outputs())
     return out
@@ -282,14 +281,16 @@ def cmd_check(args: argparse.Namespace) -> int:
 
 
 def cmd_render(args: argparse.Namespace) -> int:
-    from damper_analysis.engines import get_engine
+    from damper_analysis.engines import get_engine, known_outputs
     from damper_analysis.studies.validation import validate
 
     scene = _load(args)
     options = _engine_options(args)
     validate(scene, args.engine, options)
     out = _output_folder(args.output, args)
-    path = get_engine(args.engine).render(scene, out, force=args.force, inputs=_inputs(args), **options)
+    path = get_engine(args.engine).render(
+        scene, out, force=args.force, inputs=_inputs(args), known=known_outputs(), **options
+    )
     print(path)
     return OK
 

@@ -9,7 +9,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from damper_analysis.engines import get_engine
+from damper_analysis.engines import get_engine, known_outputs
 from damper_analysis.engines.base import EngineError, Progress
 from damper_analysis.model.scene import Scene, SceneError, load_scene
 from damper_analysis.results.envelope import locked_bed_references
@@ -48,6 +48,7 @@ def run_scene(
     then write its metrics.json; returns the trace and the metrics. `options` are the
     engine's, and Engine.run's force, keep and inputs (the run folder's rules)."""
     adapter = get_engine(engine)
+    options.setdefault("known", known_outputs())  # an older version's folder (no manifest)
     trace = adapter.run(scene, Path(outdir), progress=progress, **options)
     metrics = case_metrics(scene, trace, threshold, measure)
     write_metrics(outdir, metrics)

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from importlib import import_module
 
-from damper_analysis.engines.base import Engine, EngineError, EngineOptionError
+from damper_analysis.engines.base import Engine, EngineError, EngineOptionError, RunDirectory
 from damper_analysis.engines.rundir import RunFolderError
 from damper_analysis.model.scene import Scene
 
@@ -35,6 +35,12 @@ def unsupported(name: str, scene: Scene) -> str | None:
     return why + (f"; or run it on the {' or '.join(able)}" if able else "")
 
 
+def known_outputs() -> set[str]:
+    """What any engine writes into a run folder (a folder of a version without manifests
+    is the package's for these names: Engine.run's `known`)."""
+    return {*RunDirectory.COMMON, *(o for name in ENGINES for o in get_engine(name).outputs)}
+
+
 def check_options(name: str, options: dict) -> dict:
     """The engine's options with their defaults; EngineOptionError for an option it does
     not take or a value it cannot use (Engine.check_options), before anything is written."""
@@ -50,5 +56,6 @@ __all__ = [
     "RunFolderError",
     "check_options",
     "get_engine",
+    "known_outputs",
     "unsupported",
 ]

@@ -20,7 +20,7 @@ from __future__ import annotations
 import platform
 import sys
 from abc import ABC, abstractmethod
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass, field
 from importlib import metadata
 from pathlib import Path
@@ -277,13 +277,6 @@ class RunDirectory(_Folder):
         write_trace(self.path, trace)
 
 
-def known_outputs() -> set[str]:
-    """What any engine writes into a run folder (a folder of a version without manifests)."""
-    from damper_analysis.engines import ENGINES, get_engine
-
-    return {*RunDirectory.COMMON, *(o for name in ENGINES for o in get_engine(name).outputs)}
-
-
 # --- the sidecar ---------------------------------------------------------------------------
 
 
@@ -448,11 +441,20 @@ class Engine(ABC):
         """The run folder of this engine's runs and renders (engines/rundir.py)."""
         return RunDirectory(outdir, self.outputs, force=force, keep=keep)
 
-    def render(self, scene: Scene, outdir: Path, *, force: bool = False, inputs: tuple = (), **options: Any) -> Path:
+    def render(
+        self,
+        scene: Scene,
+        outdir: Path,
+        *,
+        force: bool = False,
+        inputs: tuple = (),
+        known: Iterable[str] = (),
+        **options: Any,
+    ) -> Path:
         """Write the engine's inputs for `scene` into outdir (no run; the folder is claimed
-        and cleared as for a run); returns the main input."""
+        and cleared as for a run, `known` as in `run`); returns the main input."""
         plan = self.plan(scene, **options)
-        with self.folder(outdir, force=force).claimed(inputs, known_outputs()) as rundir:
+        with self.folder(outdir, force=force).claimed(inputs, known) as rundir:
             return self.write_inputs(plan, rundir.path)
 
     def run(
@@ -464,15 +466,18 @@ class Engine(ABC):
         force: bool = False,
         keep: tuple[str, ...] = (),
         inputs: tuple = (),
+        known: Iterable[str] = (),
         **options: Any,
     ) -> Trace:
         """Plan, render, execute, parse, check and write the trace. Raises EngineError on
         failure (keeping the log) and leaves no trace then. Every check that can refuse
         runs in `plan`, before the folder is touched; `force` runs beside files the package
         did not write (kept), `keep` names files the caller writes there itself (a job's
-        log), `inputs` the run's input files (never overwritten or cleared)."""
+        log), `inputs` the run's input files (never overwritten or cleared), `known` the
+        names any engine writes (engines.known_outputs: a folder of a version without
+        manifests is the package's for them; this engine's own are always known)."""
         plan = self.plan(scene, **options)
-        with self.folder(outdir, force=force, keep=keep).claimed(inputs, known_outputs()) as rundir:
+        with self.folder(outdir, force=force, keep=keep).claimed(inputs, known) as rundir:
             try:
                 dump_scene(scene, rundir.path / RUN_SCENE)
                 self.write_inputs(plan, rundir.path)
