@@ -22,17 +22,16 @@ seeds: [1, 2, 3]
 engine_seeds: {}
 
 # Scene overrides applied to every case before the study's own (dotted keys).
-# The numerical setting is measured, not assumed: the cheapest setting of the accuracy
-# study (results/accuracy/recommended.yaml, `all_engines`) that holds 5 % on every engine,
-# contact softening E x 0.1 with a step of 0.2 of the (softened) critical step. Against
-# each engine's finest setting (stiff, 0.1) the energy dissipated in the first 3 periods
-# differs by -0.12 % (reference), -0.40 % (LIGGGHTS), +0.34 % (YADE), 95 % paired t-CIs
-# [-0.94, +0.70], [-1.76, +0.96], [-0.55, +1.23] (n = 3, 3, 2 seeds); the decay time by
-# -1.6 %, -1.4 %, +3.3 %, 95 % paired t-CIs [-38, +35], [-8.5, +5.7], [-3.1, +9.7]: on these
-# seeds no engine's decay-time error is resolved, nor shown within 5 % (the setting was
-# chosen when the rule was |error| + 2 SE <= 5 %; the seed spread of the decay time is 3-9 %).
-# It costs 5.0x fewer steps than the finest setting (2.5x fewer than stiff at 0.2).
-# E x 0.01 is cheaper still but left out: lead would reach 5.3 % of its radius in overlap
+# The numerical setting is measured, not assumed (docs/results/accuracy/README.md): contact
+# softening E x 0.1 with a step of 0.2 of the (softened) critical step. On the reference it
+# holds 1 % on the energy dissipated in the first 3 periods (-0.12 %, 95 % regression t-CI
+# [-0.40, +0.17], n = 81 runs) and 5 % on the decay time (+0.34 %, 95 % regression t-CI
+# [-3.44, +4.12], n = 81), not shown within 2 % (that takes stiff contacts at 0.2, 2.6x its
+# CPU; 1 % on the decay time is not shown by any setting on these runs); errors against the
+# converged setting (stiff, 0.1) from the pooled regression of all runs. On LIGGGHTS and YADE
+# it was chosen on 3 and 2 seeds (the 2-SE rule of 2026-12-23) and is not re-measured yet.
+# It costs 4x less CPU per run than the converged setting. E x 0.01 at 0.2 holds the same
+# targets at half its CPU but is left out: lead would reach 5.3 % of its radius in overlap
 # at the expected impact speed, beyond the 5 % where Hertz's small-strain law holds.
 overrides:
   stiffness_scale: 0.1
@@ -74,8 +73,8 @@ crosscheck:
       why: >-
         about the sum of two engines' discretisation errors at the default setting: each
         engine's energy in 3 periods lies within ~1 % of its finest setting's there
-        (docs/results/accuracy/table.csv: the reference +0.39 %, LIGGGHTS -0.40 %, n = 3
-        each), so a difference inside the margin is the setting's own, beyond it the model's
+        (docs/results/accuracy/table.csv of 2026-12-23, in the git history: the reference
+        +0.39 %, LIGGGHTS -0.40 %, n = 3 each; the reference's -0.12 % on 81 runs today), so a difference inside the margin is the setting's own, beyond it the model's
     decay_time:
       relative: 0.05
       why: >-
@@ -152,7 +151,7 @@ accuracy:
   deterministic:
     seeds: [1, 2]
     engine_seeds: {yade: 1}
-    duration: 0.35            # s: 3 box periods (0.31 s), and past the runs' parting
+    duration: 0.12            # s: past the runs' parting (34-71 ms measured) and the last of `times`
     output_interval: 1.0e-4   # s: rows at the same times for every step
     # The runs have parted when their box displacements differ by 0.1 % of the release
     # amplitude (5 um): from there on the difference is chaos, whatever the step.

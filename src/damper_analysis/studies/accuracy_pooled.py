@@ -109,8 +109,9 @@ def pooled_errors(
     if order is None and min(abs(fit.order - b) for b in ORDER_BOUNDS) < 1e-3 * fit.order:
         # The order fitted to the ensemble ran to a bound: the runs do not identify it (the
         # step's error is below their noise), and at p = 8 the model would call every step
-        # below the converged one's exact. Take first order, the deterministic comparison's
-        # (p ~ 1-1.3 for the reference, docs/results/accuracy/README.md).
+        # below the converged one's exact. Take first order, an explicit scheme's with the
+        # contacts' onset inside a step (the comparison measures 0.5-0.83 on the reference,
+        # docs/results/accuracy/README.md).
         fit = pooled_fit(*args, converged=f0, order=FALLBACK_ORDER)
     conv_by_seed = conv.set_index("seed")[measure]
     rows = []
@@ -135,6 +136,8 @@ def pooled_errors(
             "low90": narrow.low,
             "high90": narrow.high,
             "interval": wide.format(digits=2, unit="%", scale=100),
+            "interval_kind": f"{WIDE:.0%} {wide.kind}".replace("%", " %"),  # low, high: that interval
+            "n": wide.n,  # the runs the regression fitted
             "bound": max(abs(narrow.low), abs(narrow.high)),
         }
         own = finite.set_index("seed")[measure]
