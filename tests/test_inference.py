@@ -5,8 +5,6 @@ calibration goes through."""
 
 from __future__ import annotations
 
-import hashlib
-import json
 import math
 
 import numpy as np
@@ -14,6 +12,7 @@ import pytest
 
 from damper_analysis.results import inference as inf
 from damper_analysis.results.statistics import draws_interval, proportion_interval
+from damper_analysis.studies.trials import ClosedFormSimulator
 
 THRESHOLDS = (0.5, 0.2, 0.05)
 SPACE = inf.Space(
@@ -25,23 +24,9 @@ MCMC = {"walkers": 16, "steps": 2000, "burn": 500, "thin": 5}
 
 
 def closed_form(points: np.ndarray, seeds: list[int]) -> np.ndarray:
-    """log of the times to q A0 of dA/dt = -(r + lambda A) (results/envelope.py's two-regime
-    model): ln((A0 + r/lambda) / (q A0 + r/lambda)) / lambda, A0 = 5 mm; one run's (one
-    packing's) times each times exp(SD_LOG (0.8 z0 + 0.6 z_q)), z ~ N(0, 1) seeded by
-    (seed, point): a spread shared by the run's times (correlation 0.64) and one of each. A
-    change of any unknown, the nuisance too, is another packing (as in a DEM run). The third
-    unknown changes nothing (what a screening must drop). (points, seeds, thresholds)."""
-    a0 = 0.005
-    out = np.zeros((len(points), len(seeds), len(THRESHOLDS)))
-    for p, point in enumerate(np.atleast_2d(points)):
-        lam, r, _ = point
-        c = r / lam
-        base = np.log([math.log((a0 + c) / (q * a0 + c)) / lam for q in THRESHOLDS])
-        for s, seed in enumerate(seeds):
-            key = hashlib.sha256(json.dumps([int(seed), [round(float(x), 12) for x in point]]).encode())
-            z = np.random.default_rng(int(key.hexdigest()[:12], 16)).standard_normal(1 + len(THRESHOLDS))
-            out[p, s] = base + SD_LOG * (0.8 * z[0] + 0.6 * z[1:])
-    return out
+    """log of the times to q A0 of the two-regime envelope with one packing's noise
+    (studies/trials.py ClosedFormSimulator), (points, seeds, thresholds)."""
+    return ClosedFormSimulator(THRESHOLDS, [u.name for u in SPACE.unknowns], sd_log=SD_LOG).evaluate(points, seeds)
 
 
 TARGETS = [f"crossing@{q:g}" for q in THRESHOLDS]

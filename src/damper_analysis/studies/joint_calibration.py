@@ -1,0 +1,585 @@
+"""A calibration of several unknowns at once, as a study (studies/protocol.py): its file
+(studies/calibration_spec.py, config/calibration/), its runs (studies/trials.py: ordinary
+run folders), its tables (here) and its figures (studies/figures/calibration.py); the
+statistics on numbers are results/inference.py's.
+
+The rounds, each a set of ordinary run folders (restartable: `points.csv` keeps every
+round's points once chosen, and a run folder that holds this scene's finished run is read,
+not run):
+  screen   Morris trajectories over every unknown (if `method.screening`); the unknowns no
+           target feels beyond its seed spread are held at their nominal values;
+  design   a Latin hypercube over the kept unknowns;
+  refine1.. points drawn from the posterior where the emulators are least sure;
+then per observed column (Table 2's simulated and measured decay times are two columns of
+one set of runs) the posterior, every target's posterior predictive, and each target's
+leave-one-out prediction. Outputs (in `workdir`): runs.csv, points.csv, screening.csv,
+emulators.csv, and per column posterior_<column>.csv, summary_<column>.csv,
+predictive_<column>.csv, loo_<column>.csv; calibration.yaml (the record: runs, CPU seconds,
+the chains' diagnostics, the held unknowns).
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+from collections.abc import Callable
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+from damper_analysis.results import inference as inf
+from damper_analysis.results.statistics import draws_interval
+from damper_analysis.studies.calibration_spec import CalibrationSpec, SpecError, reading_sd_log
+from damper_analysis.studies.trials import Applied, Case, DemSimulator, Simulator, cpu_seconds, untransformed
+
+
+@dataclass
+class Column:
+    """One set of observations of the targets (NaN: not observed, predict only)."""
+
+    name: str
+    y: np.ndarray  # transformed scale
+    obs_var: np.ndarray  # transformed scale
+    fitted: np.ndarray  # bool: in the likelihood
+
+
+@dataclass
+class Problem:
+    """What one calibration learns: the space of the unknowns, the simulator of the targets,
+    the observed columns, and how (the spec's method)."""
+
+    space: inf.Space
+    simulator: Simulator
+    columns: list[Column]
+    seeds: list[int]
+    screening: dict | None
+    design_points: int
+    design_seed: int
+    rounds: int
+    refine_points: int
+    mcmc: dict
+    level: float
+    loo: bool = True
+    labels: dict[str, str] = field(default_factory=dict)  # target -> what it is (for tables)
+
+
+# --- from a spec ----------------------------------------------------------------------------
+
+
+def table_cases(
+    spec: CalibrationSpec, spec_path: Path, model_overrides: dict
+) -> tuple[list[Case], dict[str, dict[str, float]]]:
+    """The Table 2 cases of the spec as trial cases, and each case's paper values."""
+    from damper_analysis.studies.tables import case_scene, compose, study_table
+
+    table = spec.targets.table
+    assert table is not None
+    studies = study_table(spec_path.parent / table.file).studies
+    wanted = table.cases
+    cases, paper = [], {}
+    for sname, study in studies.items():
+        for cname, c in study.cases.items():
+            key = f"{sname}/{cname}"
+            if (wanted is not None and key not in wanted) or key in table.drop:
+                continue
+            values = {"simulated": c.paper_simulated, "measured": c.paper_measured}
+            if all(values[col] is None for col in table.columns):
+                continue
+            longest = max(v for v in values.values() if v is not None)
+            over = compose(
+                spec.overrides, model_overrides, c.overrides, {"numerics.duration": table.duration_factor * longest}
+            )
+            material = case_scene(study.base, over).particles.groups[0].material.name
+            cases.append(Case(key, study.base, over, sname, material, (f"{table.measure}@{table.threshold:g}",)))
+            paper[key] = {k: float(v) for k, v in values.items() if v is not None}
+    if wanted is not None:
+        missing = sorted(set(wanted) - {c.name for c in cases})
+        if missing:
+            raise SpecError(f"targets.table.cases: {missing} are not cases with paper values in {table.file}")
+    return cases, paper
+
+
+def applied_unknowns(spec: CalibrationSpec, cases: list[Case]) -> tuple[list[inf.Unknown], list[Applied]]:
+    """The spec's parameters expanded: one unknown each, or one per study or material of the
+    cases (`name[group]`)."""
+    unknowns, applied = [], []
+    for p in spec.parameters:
+        groups: list[str | None] = [None]
+        if p.per is not None:
+            found = {g for g in ((c.study if p.per == "study" else c.material) for c in cases) if g is not None}
+            groups = [*sorted(found)]
+        for g in groups:
+            name = p.label if g is None else f"{p.label}[{g}]"
+            unknowns.append(inf.Unknown(name, p.bounds[0], p.bounds[1], p.prior, p.mean, p.sd, p.nominal))
+            applied.append(Applied(name, tuple(p.keys), p.per, g))
+    return unknowns, applied
+
+
+def problem_from_spec(
+    spec: CalibrationSpec, spec_path: str | Path, model: str, workdir: Path, log: Callable[[str], object] = print
+) -> Problem:
+    """The calibration problem of one model choice of a spec, its runs under `workdir`."""
+    from damper_analysis.results.measured import read_measured
+    from damper_analysis.studies.tables import compose
+    from damper_analysis.studies.trials import trace_feature, transformed
+
+    spec_path = Path(spec_path)
+    model_over = spec.models[model]
+    cases: list[Case] = []
+    columns_y: dict[str, list[float]] = {}
+    columns_var: dict[str, list[float]] = {}
+    fitted: list[bool] = []
+    labels: dict[str, str] = {}
+    col_names: list[str] = []
+    if spec.targets.table is not None:
+        col_names = list(spec.targets.table.columns)
+    if spec.targets.traces:
+        col_names = col_names or ["measured"]
+    for col in col_names:
+        columns_y[col], columns_var[col] = [], []
+    if spec.targets.table is not None:
+        tcases, paper = table_cases(spec, spec_path, model_over)
+        for c in tcases:
+            cases.append(c)
+            for f in c.features:
+                labels[f"{c.name}:{f}"] = f"Table 2 {c.name} decay time ({f})"
+                fitted.append(True)
+                for col in col_names:
+                    v = paper[c.name].get(col)
+                    columns_y[col].append(math.log(v) if v else math.nan)
+                    columns_var[col].append(reading_sd_log(spec.targets.table.reading_error, v) ** 2 if v else math.nan)
+    for tr in spec.targets.traces:
+        scene_path = (spec_path.parent / tr.scene).resolve()
+        measured = read_measured(spec_path.parent / tr.measured)
+        over = compose(spec.overrides, model_over, tr.overrides, {"numerics.duration": float(measured.t[-1])})
+        from damper_analysis.studies.tables import case_scene
+
+        scene = case_scene(scene_path, over)
+        freq = scene.drive[1] if scene.drive else None
+        case = Case(tr.name, scene_path, over, None, scene.particles.groups[0].material.name, tuple(tr.features))
+        cases.append(case)
+        for f in tr.features:
+            value = transformed(f, trace_feature(measured.t, measured.x, f, freq))
+            if not math.isfinite(value):
+                raise SpecError(f"targets.traces[{tr.name}]: the measured trace {tr.measured} has no feature {f}")
+            labels[f"{tr.name}:{f}"] = f"measured trace {tr.measured} ({f})"
+            fitted.append(not tr.predict_only)
+            for col in col_names:
+                columns_y[col].append(value)
+                columns_var[col].append(tr.reading_error**2)
+    unknowns, applied = applied_unknowns(spec, cases)
+    sim = DemSimulator(cases, applied, spec.method.engine, workdir, log=log)
+    m = spec.method
+    columns = [
+        Column(c, np.array(columns_y[c]), np.array(columns_var[c]), np.array(fitted) & np.isfinite(columns_y[c]))
+        for c in col_names
+    ]
+    problem = Problem(
+        inf.Space(tuple(unknowns)),
+        sim,
+        columns,
+        list(m.seeds),
+        m.screening.model_dump() if m.screening else None,
+        m.design.points,
+        m.design.seed,
+        m.refinement.rounds,
+        m.refinement.points,
+        m.mcmc.model_dump(),
+        m.level,
+        m.loo,
+        labels,
+    )
+    runs = planned_runs(problem, len(cases))
+    if runs > m.budget_runs:
+        raise SpecError(
+            f"method.budget_runs: the plan needs up to {runs} runs ({model}: {len(cases)} cases x "
+            f"{len(m.seeds)} seeds x {planned_points(problem)} points), more than the budget {m.budget_runs}"
+        )
+    return problem
+
+
+def planned_points(problem: Problem) -> int:
+    k = problem.space.dim
+    screen = problem.screening["trajectories"] * (k + 1) if problem.screening else 0
+    return screen + problem.design_points + problem.rounds * problem.refine_points * len(problem.columns)
+
+
+def planned_runs(problem: Problem, cases: int) -> int:
+    """An upper bound of the runs (points x seeds x cases; points that leave a case's
+    unknowns unchanged share its runs, so fewer are made)."""
+    return planned_points(problem) * len(problem.seeds) * cases
+
+
+# --- the rounds -----------------------------------------------------------------------------
+
+
+@dataclass
+class Rounds:
+    """The design points so far (real units, every unknown) with the round each came from,
+    and their values (points, seeds, targets)."""
+
+    names: list[str]
+    points: np.ndarray
+    round: list[str]
+    values: np.ndarray
+
+    def add(self, name: str, pts: np.ndarray, vals: np.ndarray) -> None:
+        self.points = np.vstack([self.points, pts]) if len(self.points) else pts
+        self.values = np.concatenate([self.values, vals]) if len(self.values) else vals
+        self.round += [name] * len(pts)
+
+
+def _stored_points(path: Path, names: list[str]) -> dict[str, np.ndarray]:
+    """The points of every round already chosen (points.csv), so a restart runs the same ones."""
+    if not path.is_file():
+        return {}
+    out: dict[str, list[list[float]]] = {}
+    with path.open() as fh:
+        for row in csv.DictReader(fh):
+            out.setdefault(row["round"], []).append([float(row[n]) for n in names])
+    return {k: np.array(v) for k, v in out.items()}
+
+
+def _write_points(path: Path, rounds: Rounds) -> None:
+    tmp = path.with_suffix(".part")
+    with tmp.open("w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(["round", *rounds.names])
+        for r, p in zip(rounds.round, rounds.points):
+            w.writerow([r, *(repr(float(v)) for v in p)])
+    tmp.replace(path)
+
+
+def fit_emulators(
+    problem: Problem, kept: list[int], rounds: Rounds, cov: np.ndarray, targets: list[str]
+) -> list[inf.Emulator]:
+    """One emulator per target on the kept unknowns it depends on, trained on every point's
+    seed mean with the seed mean's variance as its nugget."""
+    dep = problem.simulator.depends()
+    unit = problem.space.to_unit(rounds.points)[:, kept]
+    emus = []
+    for j, name in enumerate(targets):
+        dims = [k for k, u in enumerate(kept) if dep[j, u]]
+        v = rounds.values[:, :, j]
+        n = np.sum(np.isfinite(v), axis=1)
+        ok = n >= 1
+        ybar = np.array([np.nanmean(r) if c else math.nan for r, c in zip(v, ok)])
+        emus.append(inf.Emulator(name, dims, unit[ok], ybar[ok], cov[j, j] / n[ok], seed=j))
+    return emus
+
+
+@dataclass
+class ColumnResult:
+    column: str
+    posterior: inf.Posterior
+    predictive: list[dict]
+    loo: list[dict]
+    summary: list[dict]
+
+
+@dataclass
+class Result:
+    problem: Problem
+    rounds: Rounds
+    targets: list[str]
+    kept: list[str]
+    held: dict[str, float]
+    screening: inf.Screening | None
+    emulators: list[inf.Emulator]
+    seed_cov: np.ndarray
+    columns: list[ColumnResult]
+
+
+def _observed(col: Column, cov: np.ndarray, targets: list[str]) -> inf.Observed:
+    return inf.Observed(targets, col.y, cov, col.obs_var)
+
+
+def calibrate_jointly(problem: Problem, workdir: str | Path, log: Callable[[str], object] = print) -> Result:
+    """The rounds (module docstring) and the per-column inference; writes the tables."""
+    workdir = Path(workdir)
+    workdir.mkdir(parents=True, exist_ok=True)
+    space, sim = problem.space, problem.simulator
+    targets = list(sim.targets)
+    case_of = [t.split(":")[0] for t in targets]
+    stored = _stored_points(workdir / "points.csv", space.names)
+    rounds = Rounds(space.names, np.zeros((0, space.dim)), [], np.zeros((0, len(problem.seeds), len(targets))))
+
+    def run_round(name: str, choose: Callable[[], np.ndarray]) -> None:
+        pts = stored[name] if name in stored else choose()
+        log(f"round {name}: {len(pts)} points x {len(problem.seeds)} seeds")
+        rounds.add(name, pts, sim.evaluate(pts, problem.seeds))
+        _write_points(workdir / "points.csv", rounds)
+
+    kept = list(range(space.dim))
+    screening = None
+    if problem.screening:
+        s = problem.screening
+        run_round(
+            "screen", lambda: space.from_unit(inf.morris_design(space, s["trajectories"], s["levels"], s["seed"]))
+        )
+        cov = inf.seed_covariance(rounds.values, case_of)
+        ybar = np.nanmean(rounds.values, axis=1)
+        screening = inf.morris_screening(
+            space,
+            space.to_unit(rounds.points),
+            ybar,
+            targets,
+            np.sqrt(np.diag(cov)),
+            len(problem.seeds),
+            s["threshold"],
+        )
+        kept = [i for i, n in enumerate(space.names) if n in screening.kept]
+        log(f"screening keeps {screening.kept}; holds {screening.dropped}")
+    held = {space.names[i]: space.unknowns[i].held for i in range(space.dim) if i not in kept}
+    sub = inf.Space(tuple(space.unknowns[i] for i in kept))
+
+    def full(unit_sub: np.ndarray) -> np.ndarray:
+        pts = np.tile([u.held for u in space.unknowns], (len(unit_sub), 1)).astype(float)
+        pts[:, kept] = sub.from_unit(unit_sub)
+        return pts
+
+    run_round("design", lambda: full(inf.latin_design(sub.dim, problem.design_points, problem.design_seed)))
+    mc = problem.mcmc
+    mc_args = {k: mc[k] for k in ("walkers", "steps", "burn", "thin")}
+
+    def infer() -> tuple[list[inf.Emulator], np.ndarray, list[inf.Posterior]]:
+        cov = inf.seed_covariance(rounds.values, case_of)
+        emus = fit_emulators(problem, kept, rounds, cov, targets)
+        posts = []
+        for c, col in enumerate(problem.columns):
+            idx = [int(i) for i in np.flatnonzero(col.fitted)]
+            obs = _observed(col, cov, targets).subset(idx)
+            posts.append(inf.sample_posterior(sub, [emus[i] for i in idx], obs, seed=mc["seed"] + 100 * c, **mc_args))
+        return emus, cov, posts
+
+    for r in range(problem.rounds):
+        emus, cov, posts = infer()
+
+        def choose(emus: list[inf.Emulator] = emus, cov: np.ndarray = cov, posts: list = posts) -> np.ndarray:
+            new: list[np.ndarray] = []
+            for c, col in enumerate(problem.columns):
+                idx = [int(i) for i in np.flatnonzero(col.fitted)]
+                existing = (
+                    np.vstack([sub.to_unit(rounds.points[:, kept]), *new])
+                    if new
+                    else sub.to_unit(rounds.points[:, kept])
+                )
+                pts = inf.refinement_points(
+                    posts[c],
+                    [emus[i] for i in idx],
+                    _observed(col, cov, targets).subset(idx),
+                    problem.refine_points,
+                    existing,
+                )
+                new.append(pts)
+            return full(np.vstack(new))
+
+        run_round(f"refine{r + 1}", choose)
+    emus, cov, posts = infer()
+    rng = np.random.default_rng(mc["seed"])
+    results = []
+    for c, col in enumerate(problem.columns):
+        post = posts[c]
+        log(
+            f"{col.name}: posterior of {post.draws.shape[0]} draws, acceptance {post.acceptance:.2f}, "
+            f"tau {max(post.autocorr):.0f} steps of {post.steps}{'' if post.converged else ' (NOT converged)'}"
+        )
+        preds = []
+        for j, name in enumerate(targets):
+            obs = float(col.y[j]) if math.isfinite(col.y[j]) else None
+            p = inf.predictive(post, emus[j], cov[j, j], float(col.obs_var[j]) if obs is not None else 0.0, obs, rng)
+            iv = draws_interval(
+                np.asarray(untransformed(name.split(":")[1], p.draws)), problem.level, "predictive interval"
+            )
+            value = float(untransformed(name.split(":")[1], col.y[j])) if obs is not None else math.nan
+            preds.append(
+                {
+                    "target": name,
+                    "what": problem.labels.get(name, name),
+                    "role": "fitted" if col.fitted[j] else "predicted",
+                    "observed": value,
+                    "median": iv.estimate,
+                    "low": iv.low,
+                    "high": iv.high,
+                    "interval": iv.label() + " draws",
+                    "inside": bool(iv.low <= value <= iv.high) if obs is not None else None,
+                    "log_predictive_density": p.log_density,
+                    "seed_sd_log": math.sqrt(cov[j, j]),
+                }
+            )
+        loo = []
+        if problem.loo:
+            fitted_idx = [int(i) for i in np.flatnonzero(col.fitted)]
+            if len(fitted_idx) >= 2:
+                fit = inf.Fit(sub, [emus[i] for i in fitted_idx], _observed(col, cov, targets).subset(fitted_idx), post)
+                for row in inf.loo_scores(fit, seed=mc["seed"] + 1000 * (c + 1), level=problem.level, **mc_args):
+                    f = row["target"].split(":")[1]
+                    for k in ("observed", "predicted_median", "low", "high"):
+                        row[k] = float(untransformed(f, row[k]))
+                    row["interval"] = f"{100 * problem.level:g} % predictive interval, leave-one-out"
+                    loo.append(row)
+        summary = []
+        for i, name in enumerate(sub.names):
+            iv = draws_interval(post.draws[:, i], problem.level, "credible interval")
+            u = sub.unknowns[i]
+            summary.append(
+                {
+                    "unknown": name,
+                    "low_bound": u.low,
+                    "high_bound": u.high,
+                    "mean": float(np.mean(post.draws[:, i])),
+                    "median": iv.estimate,
+                    "low": iv.low,
+                    "high": iv.high,
+                    "interval": iv.label() + " draws",
+                    # the interval's share of the bounds: ~0.9 = the targets say nothing of it
+                    "width_share": (iv.high - iv.low) / (u.high - u.low),
+                    "autocorr_steps": post.autocorr[i],
+                }
+            )
+        for name, v in held.items():
+            summary.append({"unknown": name, "median": v, "interval": "held (screened out)"})
+        results.append(ColumnResult(col.name, post, preds, loo, summary))
+    result = Result(problem, rounds, targets, sub.names, held, screening, emus, cov, results)
+    write_result(result, workdir)
+    return result
+
+
+# --- outputs --------------------------------------------------------------------------------
+
+
+def _write_csv(path: Path, rows: list[dict]) -> None:
+    if not rows:
+        path.write_text("")
+        return
+    keys: list[str] = []
+    for r in rows:
+        keys += [k for k in r if k not in keys]
+    tmp = path.with_suffix(".part")
+    with tmp.open("w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=keys)
+        w.writeheader()
+        w.writerows(rows)
+    tmp.replace(path)
+
+
+def write_result(result: Result, workdir: Path) -> None:
+    """The calibration's tables and record (module docstring)."""
+    sim = result.problem.simulator
+    records = getattr(sim, "records", [])
+    runs = [
+        {**{k: v for k, v in asdict(r).items() if k not in ("values", "point")}, **r.values, **r.point} for r in records
+    ]
+    _write_csv(workdir / "runs.csv", runs)
+    if result.screening is not None:
+        _write_csv(workdir / "screening.csv", result.screening.rows())
+    _write_csv(
+        workdir / "emulators.csv",
+        [
+            {
+                "target": e.name,
+                "unknowns": " ".join(result.kept[d] for d in e.dims),
+                "length_scales": " ".join(f"{v:.3g}" for v in e.length_scales),
+                "seed_sd_log": math.sqrt(result.seed_cov[j, j]),
+            }
+            for j, e in enumerate(result.emulators)
+        ],
+    )
+    for c in result.columns:
+        _write_csv(
+            workdir / f"posterior_{c.column}.csv",
+            [dict(zip(c.posterior.names, map(float, row))) for row in c.posterior.draws],
+        )
+        _write_csv(workdir / f"summary_{c.column}.csv", c.summary)
+        _write_csv(workdir / f"predictive_{c.column}.csv", c.predictive)
+        _write_csv(workdir / f"loo_{c.column}.csv", c.loo)
+    unique = {r.folder: r for r in records}
+    record = {
+        "targets": result.targets,
+        "unknowns": result.problem.space.names,
+        "kept": result.kept,
+        "held": result.held,
+        "seeds": result.problem.seeds,
+        "points": {name: result.rounds.round.count(name) for name in dict.fromkeys(result.rounds.round)},
+        "runs": len(unique),
+        "runs_made_now": sum(1 for r in unique.values() if not r.reused),
+        "runs_failed": sum(1 for r in unique.values() if r.error),
+        "cpu_seconds_now": float(sum(r.cpu_seconds for r in unique.values())),
+        "runs_made_total": cpu_seconds(workdir)[0],
+        "cpu_seconds_total": cpu_seconds(workdir)[1],
+        "level": result.problem.level,
+        "columns": {
+            c.column: {
+                "draws": int(c.posterior.draws.shape[0]),
+                "acceptance": c.posterior.acceptance,
+                "autocorr_steps": c.posterior.autocorr,
+                "steps": c.posterior.steps,
+                "walkers": c.posterior.walkers,
+                "converged": c.posterior.converged,
+                "loo_inside": sum(1 for r in c.loo if r["inside"]),
+                "loo_targets": len(c.loo),
+                "loo_log_predictive_density": float(sum(r["log_predictive_density"] for r in c.loo)) if c.loo else None,
+            }
+            for c in result.columns
+        },
+    }
+    (workdir / "calibration.yaml").write_text(yaml.safe_dump(_plain(record), sort_keys=False))
+
+
+def _plain(x: object) -> object:
+    if isinstance(x, dict):
+        return {str(k): _plain(v) for k, v in x.items()}
+    if isinstance(x, (list, tuple)):
+        return [_plain(v) for v in x]
+    if isinstance(x, (np.floating, np.integer, np.bool_)):
+        return x.item()
+    return x
+
+
+def run_spec(
+    spec_path: str | Path, outdir: str | Path, models: list[str] | None = None, log: Callable[[str], object] = print
+) -> dict[str, Result]:
+    """Every model choice of a calibration file (or those named), each in `outdir/<model>/`."""
+    from damper_analysis.studies.calibration_spec import load_calibration
+
+    spec = load_calibration(spec_path)
+    chosen = models or list(spec.models)
+    unknown = [m for m in chosen if m not in spec.models]
+    if unknown:
+        raise SpecError(f"models {unknown}: not in {spec_path} (it has {', '.join(spec.models)})")
+    problems = {m: problem_from_spec(spec, spec_path, m, Path(outdir) / m, log) for m in chosen}  # all checked first
+    return {m: calibrate_jointly(p, Path(outdir) / m, log) for m, p in problems.items()}
+
+
+def write_figures(result: Result, workdir: str | Path, truths: dict[str, float] | None = None) -> list[Path]:
+    """corner_<column>.png (the posterior, on the prior bounds) and predictive.png (every
+    target's posterior predictive interval, its leave-one-out one, the observed value)."""
+    from damper_analysis.studies.figures.calibration import corner_figure, predictive_figure
+
+    workdir = Path(workdir)
+    space = result.problem.space.subspace(result.kept)
+    out = []
+    for c in result.columns:
+        out.append(
+            corner_figure(
+                c.posterior.draws,
+                space.names,
+                workdir / f"corner_{c.column}.png",
+                bounds=[(u.low, u.high) for u in space.unknowns],
+                truths=[truths[n] for n in space.names] if truths else None,
+                title=f"posterior, {c.column} ({c.posterior.draws.shape[0]} draws)",
+                level=result.problem.level,
+            )
+        )
+    panels = {}
+    for c in result.columns:
+        loo = {r["target"]: r for r in c.loo}
+        panels[c.column] = [
+            {**r, "loo_low": loo.get(r["target"], {}).get("low"), "loo_high": loo.get(r["target"], {}).get("high")}
+            for r in c.predictive
+        ]
+    level = f"{100 * result.problem.level:g} %"
+    out.append(predictive_figure(panels, workdir / "predictive.png", title=f"{level} posterior predictive intervals"))
+    return out

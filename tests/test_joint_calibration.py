@@ -1,0 +1,106 @@
+"""The calibration study (studies/joint_calibration.py): its file refused before any run
+when wrong, its plan within budget, its rounds restartable; on the closed-form model
+(studies/trials.py ClosedFormSimulator) the rounds, emulators and MCMC a DEM calibration
+goes through, in seconds."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from damper_analysis.results import inference as inf
+from damper_analysis.studies.calibration_spec import SpecError, spec_from_dict
+from damper_analysis.studies.joint_calibration import Column, Problem, calibrate_jointly, problem_from_spec
+from damper_analysis.studies.trials import ClosedFormSimulator
+
+ROOT = Path(__file__).resolve().parents[1]
+THRESHOLDS = [0.5, 0.2, 0.05]
+NAMES = ["lambda", "r", "nuisance"]
+SPACE = inf.Space((inf.Unknown("lambda", 0.5, 5.0), inf.Unknown("r", 0.001, 0.02), inf.Unknown("nuisance", 0.0, 1.0)))
+
+
+def closed_form_problem(truth: list[float], *, refine: int, seed: int = 0) -> Problem:
+    sim = ClosedFormSimulator(THRESHOLDS, NAMES, sd_log=0.05, base_seed=seed)
+    observed = sim.evaluate(np.array([truth]), [10_000])[0, 0]  # one "rig" run, a seed never designed
+    column = Column("measured", observed, np.zeros(len(THRESHOLDS)), np.ones(len(THRESHOLDS), bool))
+    mcmc = {"walkers": 16, "steps": 600, "burn": 200, "thin": 5, "seed": seed}
+    return Problem(SPACE, sim, [column], [1, 2], None, 8, seed, refine, 3, mcmc, 0.9, loo=False)
+
+
+@pytest.mark.slow
+def test_restart_repeats_no_round(tmp_path):
+    """An interrupted calibration resumes with the points it had chosen (points.csv): a rerun
+    in the same folder with another MCMC seed (which would choose other refinement points)
+    evaluates the very same points, round by round, and writes its tables."""
+    p = closed_form_problem([1.5, 0.01, 0.5], refine=1)
+    calibrate_jointly(p, tmp_path, log=lambda m: None)
+    first = (tmp_path / "points.csv").read_text()
+    assert first.count("refine1") == 3 and first.count("design") == 8
+    p2 = closed_form_problem([1.5, 0.01, 0.5], refine=1)
+    p2.mcmc = {**p2.mcmc, "seed": 7}
+    calibrate_jointly(p2, tmp_path, log=lambda m: None)
+    assert (tmp_path / "points.csv").read_text() == first
+    for f in ("points.csv", "posterior_measured.csv", "summary_measured.csv", "predictive_measured.csv"):
+        assert (tmp_path / f).is_file()
+
+
+BASE = {
+    "name": "x",
+    "parameters": [{"key": "container.damper", "bounds": [0.0, 1.0]}],
+    "targets": {"table": {"file": "../studies/paper.yaml", "columns": ["simulated"], "reading_error": 0.029}},
+    "method": {"seeds": [1, 2], "design": {"points": 6}, "budget_runs": 100},
+}
+
+
+@pytest.mark.parametrize(
+    ("change", "message"),
+    [
+        ({"parameters": [{"key": "container.damper", "bounds": [1.0, 0.0]}]}, r"parameters\.0: .*low < high"),
+        ({"parameters": [{"key": "container.damper", "bounds": [0, 1], "prior": "normal"}]}, "needs mean and sd"),
+        ({"parameters": [{"key": "container.damper", "bounds": [0, 1], "nominal": 2}]}, "nominal 2.* lies outside"),
+        ({"parameters": [{"key": "container damper", "bounds": [0, 1]}]}, "dotted scene key"),
+        ({"parameters": [{"key": "container.damper", "bounds": [0, 1, 2]}]}, r"parameters\.0\.bounds"),
+        ({"method": {"seeds": [1], "design": {"points": 6}, "budget_runs": 9}}, r"method\.seeds"),
+        ({"method": {"seeds": [1, 1], "design": {"points": 6}, "budget_runs": 9}}, "given twice"),
+        ({"targets": {}}, "give a `table`, `traces` or both"),
+        ({"colour": "red"}, "colour: Extra inputs are not permitted"),
+    ],
+)
+def test_spec_refuses(change, message):
+    """A bad calibration file is refused naming the field (before any run)."""
+    with pytest.raises(SpecError, match=message):
+        spec_from_dict({**BASE, **change})
+
+
+def test_spec_budget_and_groups(tmp_path):
+    """C per study expands to one unknown per study of the targets; a plan beyond the budget
+    is refused with its count, before any run."""
+    here = ROOT / "config" / "calibration" / "table2.yaml"
+    data = {
+        **BASE,
+        "parameters": [{"key": "container.damper", "bounds": [0.0, 1.0], "per": "study"}],
+        "targets": {
+            "table": {
+                "file": "../studies/paper.yaml",
+                "columns": ["simulated"],
+                "reading_error": 0.029,
+                "cases": ["number/n30", "size/d8"],
+            }
+        },
+    }
+    p = problem_from_spec(spec_from_dict(data), here, "default", tmp_path)
+    assert p.space.names == ["container.damper[number]", "container.damper[size]"]
+    assert p.simulator.depends().tolist() == [[True, False], [False, True]]
+    small = {**data, "method": {**data["method"], "budget_runs": 10}}
+    with pytest.raises(SpecError, match="budget_runs: the plan needs up to 24 runs"):
+        problem_from_spec(spec_from_dict(small), here, "default", tmp_path)
+
+
+@pytest.mark.parametrize("name", ["table2.yaml", "synthetic_rig.yaml"])
+def test_packaged_files_load(name):
+    """The committed calibration files pass their own validation."""
+    from damper_analysis.studies.calibration_spec import load_calibration
+
+    assert load_calibration(ROOT / "config" / "calibration" / name).method.seeds
