@@ -462,6 +462,124 @@ def _measured_beside(args: argparse.Namespace, trace: Trace, m: Metrics) -> int:
     return OK
 
 
+def _param(text: str) -> dict:
+    """--param KEY=LO:HI (KEY may be several keys joined by ',' that take one value)."""
+    key, sep, rng = text.partition("=")
+    lo, sep2, hi = rng.partition(":")
+    try:
+        low, high = float(lo), float(hi)
+    except ValueError:
+        low = high = math.nan
+    if not (sep and sep2 and key and math.isfinite(low) and math.isfinite(high) and low < high):
+        raise argparse.ArgumentTypeError(f"{text!r}: give KEY=LOW:HIGH with finite numbers, LOW < HIGH")
+    keys = key.split(",")
+    return {"key": keys if len(keys) > 1 else keys[0], "name": key, "bounds": [low, high]}
+
+
+def cmd_calibrate(args: argparse.Namespace) -> int:
+    """Several unknowns from measured traces (or a calibration file): the posterior summary,
+    the predictive of every trace, the tables and figures in --output."""
+    from damper_analysis.studies.calibration_spec import SpecError, load_calibration, spec_from_dict
+    from damper_analysis.studies.joint_calibration import calibrate_jointly, problem_from_spec, write_figures
+
+    out = Path(args.output)
+    try:
+        if args.spec:
+            if args.scene or args.measured or args.param:
+                raise UsageError(
+                    "--spec FILE takes the scene, traces and parameters from the file: give no SCENE, --measured or --param"
+                )
+            spec_path = Path(args.spec)
+            spec = load_calibration(spec_path)
+        else:
+            if not (args.scene and args.measured and args.param):
+                raise UsageError("give SCENE, at least one --measured TRACE and one --param KEY=LO:HI (or --spec FILE)")
+            spec_path = Path.cwd() / "command-line"
+            traces = [
+                {
+                    "name": f"measured{i + 1}",
+                    "scene": str(Path(args.scene).resolve()),
+                    "measured": str(Path(m).resolve()),
+                    "overrides": _overrides(args.set),
+                    "features": args.feature or DEFAULT_FEATURES,
+                }
+                for i, m in enumerate(args.measured)
+            ] + [
+                {
+                    "name": f"predict{i + 1}",
+                    "scene": str(Path(args.scene).resolve()),
+                    "measured": str(Path(m).resolve()),
+                    "overrides": _overrides(args.set),
+                    "features": args.feature or DEFAULT_FEATURES,
+                    "predict_only": True,
+                }
+                for i, m in enumerate(args.predict or [])
+            ]
+            spec = spec_from_dict(
+                {
+                    "name": "cli",
+                    "parameters": args.param,
+                    "targets": {"traces": traces},
+                    "method": {
+                        "engine": args.engine,
+                        "seeds": args.seeds,
+                        "design": {"points": args.points, "seed": 0},
+                        "refinement": {"rounds": args.rounds, "points": 3},
+                        "mcmc": {"steps": args.steps, "burn": args.steps // 4},
+                        "screening": {"trajectories": args.screen} if args.screen else None,
+                        "budget_runs": args.budget,
+                        "loo": False,
+                        "level": args.level,
+                    },
+                },
+                "from the command line",
+            )
+        model = args.model or next(iter(spec.models))
+        if model not in spec.models:
+            raise UsageError(f"--model {model!r}: the file has {', '.join(spec.models)}")
+        from damper_analysis.results.measured import MeasuredError
+
+        try:
+            problem = problem_from_spec(spec, spec_path, model, out, log=_say)
+        except MeasuredError as err:
+            raise UsageError(str(err)) from None
+    except SpecError as err:
+        raise UsageError(str(err)) from None
+    result = calibrate_jointly(problem, out, log=_say)
+    figures = write_figures(result, out)
+    report = {
+        c.column: {"summary": c.summary, "predictive": c.predictive, "loo": c.loo, "converged": c.posterior.converged}
+        for c in result.columns
+    }
+    if args.json:
+        _print_json({"columns": report, "figures": [str(f) for f in figures], "output": str(out)})
+        return OK
+    for c in result.columns:
+        print(
+            f"posterior ({c.column}; {c.posterior.draws.shape[0]} draws, "
+            + ("converged)" if c.posterior.converged else "NOT converged: more --steps)")
+        )
+        for r in c.summary:
+            if "low" in r:
+                print(f"  {r['unknown']:32s} {r['median']:10.4g}  {r['interval']} [{r['low']:.4g}, {r['high']:.4g}]")
+            else:
+                print(f"  {r['unknown']:32s} {r['median']:10.4g}  {r['interval']}")
+        print("posterior predictive of each target:")
+        for r in c.predictive:
+            inside = "" if r["inside"] is None else ("inside" if r["inside"] else "OUTSIDE")
+            print(
+                f"  {r['target']:32s} {r['role']:9s} observed {r['observed']:.4g}, {r['interval']} "
+                f"[{r['low']:.4g}, {r['high']:.4g}] {inside}"
+            )
+    for f in figures:
+        _say(f"figure: {f}")
+    _say(f"tables and run folders: {out}")
+    return OK
+
+
+DEFAULT_FEATURES = ["crossing@0.5", "crossing@0.2", "crossing@0.1"]
+
+
 def _finished_metrics(run: str) -> Metrics:
     """The metrics of a finished run whose trace, sidecar and metrics agree."""
     from damper_analysis.results.metrics import read_metrics
@@ -612,6 +730,53 @@ def parser() -> argparse.ArgumentParser:
     sp.add_argument("--plot", metavar="PNG", help="with --measured: the run's decay plot with the measured trace")
     json_arg(sp)
     sp.set_defaults(func=cmd_metrics)
+    sp = sub.add_parser(
+        "calibrate",
+        help="learn several unknowns from measured traces (or a calibration file): posterior, predictive, figures",
+    )
+    sp.add_argument("scene", nargs="?", help="the scene that models the rig")
+    sp.add_argument(
+        "--measured",
+        action="append",
+        metavar="TRACE",
+        help="a rig trace to fit (CSV as for `damper metrics --measured`; repeatable)",
+    )
+    sp.add_argument("--predict", action="append", metavar="TRACE", help="a rig trace not fitted, only predicted")
+    sp.add_argument(
+        "--param",
+        action="append",
+        type=_param,
+        metavar="KEY=LO:HI",
+        help="an unknown: a dotted scene key (or keys joined by ',' that take one value) and its bounds (repeatable)",
+    )
+    sp.add_argument(
+        "--feature",
+        action="append",
+        metavar="F",
+        help="what is read from every trace: crossing@Q, fit@Q (decay to Q x the release), amplitude, phase "
+        f"(a force-driven box); default {' '.join(DEFAULT_FEATURES)}",
+    )
+    sp.add_argument(
+        "--set",
+        action="append",
+        metavar="KEY=VALUE",
+        help="override a scene value for every run (as for `damper run`)",
+    )
+    sp.add_argument("--spec", metavar="FILE", help="a calibration file (config/calibration/*.yaml) instead")
+    sp.add_argument("--model", help="with --spec: the model choice to calibrate (default: the first)")
+    sp.add_argument("--engine", "-e", default="reference", choices=list(ENGINES))
+    sp.add_argument("--seeds", type=_nonnegative_int, nargs="+", default=[1, 2], metavar="SEED")
+    sp.add_argument("--points", type=int, default=8, help="Latin-hypercube design points (default 8)")
+    sp.add_argument("--rounds", type=int, default=1, help="refinement rounds of 3 points (default 1)")
+    sp.add_argument("--screen", type=int, default=0, metavar="R", help="Morris screening with R trajectories first")
+    sp.add_argument("--steps", type=int, default=4000, help="MCMC steps per walker (default 4000)")
+    sp.add_argument("--budget", type=int, default=200, help="refuse a plan of more runs (default 200)")
+    sp.add_argument(
+        "--level", type=_threshold, default=0.9, help="of the credible and predictive intervals (default 0.9)"
+    )
+    sp.add_argument("--output", "-o", required=True, help="folder of the run folders and tables (a rerun resumes)")
+    json_arg(sp)
+    sp.set_defaults(func=cmd_calibrate)
     sp = sub.add_parser("compare", help="compare the metrics of finished runs (the first is the reference)")
     sp.add_argument("runs", nargs="+")
     json_arg(sp)
