@@ -104,3 +104,56 @@ def test_packaged_files_load(name):
     from damper_analysis.studies.calibration_spec import load_calibration
 
     assert load_calibration(ROOT / "config" / "calibration" / name).method.seeds
+
+
+SYNTHETIC = ROOT / "config" / "calibration" / "synthetic_rig.yaml"
+
+
+def test_planned_runs_are_the_calibrations_own(tmp_path):
+    """The pipeline's first-round runs are the folders and scenes the calibration reads: a
+    planned run's scene resolved to a file (as jcal_resolve_scene writes it) and read back
+    has the digest DemSimulator looks for in that folder's trace.json, so a finished
+    pipeline run is read, not run again; a case shares its run between points that differ
+    only in unknowns it does not see."""
+    from damper_analysis.model.scene import load_scene
+    from damper_analysis.studies.joint_calibration import first_round, load_study
+    from damper_analysis.studies.tables import write_resolved_scene
+
+    study = load_study(SYNTHETIC)
+    runs = study.planned_runs(["reference", "liggghts"])
+    problem = study.problem("default", tmp_path, log=lambda m: None)
+    sim = problem.simulator
+    _, points = first_round(problem)
+    assert len(runs) == len({(r.keys["case"], r.keys["point"], r.keys["seed"]) for r in runs})
+    assert {r.keys["seed"] for r in runs} == {1, 2} and {r.engine for r in runs} == {"reference"}
+    assert study.planned_runs(["liggghts"]) == []
+    row = dict(zip(problem.space.names, map(float, points[0])))
+    case = sim.cases[0]
+    run = next(r for r in runs if r.keys["case"] == case.name and r.keys["point"] == sim.tag(case, row))
+    path = write_resolved_scene(run.base, run.overrides, tmp_path / "scene.yaml")
+    assert load_scene(tmp_path / "scene.yaml").digest() == path.digest() == sim.scene(case, row, 1).digest()
+    assert sim.folder(case, run.keys["point"], 1).relative_to(tmp_path).as_posix() == (
+        f"default/runs/{case.name}/{run.keys['point']}/reference/seed1"
+    )
+
+
+@pytest.mark.slow
+def test_pipeline_plans_the_first_round(tmp_path):
+    """`snakemake -n joint_calibration` with the synthetic rig's file: every first-round run
+    once by the rules derived from resolve_scene and run_case, then one calibration per
+    model."""
+    import yaml
+    from conftest import snakemake
+
+    cfg = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
+    cfg["joint_calibration"] = {"file": str(SYNTHETIC)}
+    path = tmp_path / "config.yaml"
+    path.write_text(yaml.safe_dump(cfg))
+    out = snakemake(tmp_path, "-n", "joint_calibration", configfile=path)
+    assert out.returncode == 0, out.stderr[-3000:]
+    from damper_analysis.studies.joint_calibration import load_study
+
+    n = len(load_study(SYNTHETIC).planned_runs(["reference"]))
+    text = out.stdout + out.stderr
+    for rule, count in (("jcal_resolve_scene", n), ("jcal_run_case", n), ("jcal_calibrate", 1)):
+        assert any(line.split()[:2] == [rule, str(count)] for line in text.splitlines()), (rule, text[-3000:])

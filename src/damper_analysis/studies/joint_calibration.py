@@ -22,9 +22,10 @@ from __future__ import annotations
 
 import csv
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Iterable
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
+from typing import ClassVar
 
 import numpy as np
 import yaml
@@ -32,6 +33,7 @@ import yaml
 from damper_analysis.results import inference as inf
 from damper_analysis.results.statistics import draws_interval
 from damper_analysis.studies.calibration_spec import CalibrationSpec, SpecError, reading_sd_log
+from damper_analysis.studies.protocol import Run, StudyProtocol
 from damper_analysis.studies.trials import Applied, Case, DemSimulator, Simulator, cpu_seconds, untransformed
 
 
@@ -200,6 +202,53 @@ def problem_from_spec(
     return problem
 
 
+@dataclass(frozen=True)
+class JointCalibrationStudy(StudyProtocol):
+    """A calibration file as a study (studies/protocol.py): every model choice's runs under
+    `<root>/<model>/` (trials.py's layout `runs/<case>/<point>/<engine>/seed<seed>`, the
+    pipeline's: workflow/rules/joint_calibration.smk)."""
+
+    path: Path
+    spec: CalibrationSpec
+    figures: ClassVar[str] = "damper_analysis.studies.figures.calibration"
+
+    def problem(self, model: str, root: str | Path, log: Callable[[str], object] = print) -> Problem:
+        return problem_from_spec(self.spec, self.path, model, Path(root) / model, log)
+
+    def planned_runs(self, engines: Iterable[str]) -> list[Run]:
+        """The runs of every model's first round (`first_round`: known before any result),
+        on the file's engine if it is among `engines`; the later rounds are run by the
+        calibration itself (`calibrate_jointly`), into folders of the same layout."""
+        engine = self.spec.method.engine
+        if engine not in set(engines):
+            return []
+        runs = []
+        for model in self.spec.models:
+            problem = self.problem(model, Path("."), log=lambda m: None)
+            sim = problem.simulator
+            assert isinstance(sim, DemSimulator)
+            _, points = first_round(problem)
+            seen: set[tuple[str, str, int]] = set()
+            for row in points:
+                values = dict(zip(problem.space.names, map(float, row)))
+                for case in sim.cases:
+                    tag = sim.tag(case, values)
+                    for seed in problem.seeds:
+                        if (case.name, tag, seed) in seen:
+                            continue  # a point that changes no unknown this case sees shares its run
+                        seen.add((case.name, tag, seed))
+                        keys = {"model": model, "case": case.name, "point": tag, "engine": engine, "seed": seed}
+                        runs.append(Run(keys, case.base, sim.overrides(case, values, seed)))
+        return runs
+
+
+def load_study(path: str | Path) -> JointCalibrationStudy:
+    """A calibration file as a study (validated: CalibrationSpec through the strict loader)."""
+    from damper_analysis.studies.calibration_spec import load_calibration
+
+    return JointCalibrationStudy(Path(path), load_calibration(path))
+
+
 def planned_points(problem: Problem) -> int:
     k = problem.space.dim
     screen = problem.screening["trajectories"] * (k + 1) if problem.screening else 0
@@ -296,6 +345,18 @@ def _observed(col: Column, cov: np.ndarray, targets: list[str]) -> inf.Observed:
     return inf.Observed(targets, col.y, cov, col.obs_var)
 
 
+def first_round(problem: Problem) -> tuple[str, np.ndarray]:
+    """The round whose points are known before any run (real units, every unknown): the
+    screening's Morris trajectories, or without screening the Latin-hypercube design over
+    every unknown. (The design after a screening spans the kept unknowns only, and the
+    refinement points follow the posterior: both are chosen from runs.)"""
+    space = problem.space
+    if problem.screening:
+        s = problem.screening
+        return "screen", space.from_unit(inf.morris_design(space, s["trajectories"], s["levels"], s["seed"]))
+    return "design", space.from_unit(inf.latin_design(space.dim, problem.design_points, problem.design_seed))
+
+
 def calibrate_jointly(problem: Problem, workdir: str | Path, log: Callable[[str], object] = print) -> Result:
     """The rounds (module docstring) and the per-column inference; writes the tables."""
     workdir = Path(workdir)
@@ -314,11 +375,10 @@ def calibrate_jointly(problem: Problem, workdir: str | Path, log: Callable[[str]
 
     kept = list(range(space.dim))
     screening = None
+    first, first_points = first_round(problem)
     if problem.screening:
         s = problem.screening
-        run_round(
-            "screen", lambda: space.from_unit(inf.morris_design(space, s["trajectories"], s["levels"], s["seed"]))
-        )
+        run_round(first, lambda: first_points)
         cov = inf.seed_covariance(rounds.values, case_of)
         ybar = np.nanmean(rounds.values, axis=1)
         screening = inf.morris_screening(
@@ -340,7 +400,10 @@ def calibrate_jointly(problem: Problem, workdir: str | Path, log: Callable[[str]
         pts[:, kept] = sub.from_unit(unit_sub)
         return pts
 
-    run_round("design", lambda: full(inf.latin_design(sub.dim, problem.design_points, problem.design_seed)))
+    if problem.screening:
+        run_round("design", lambda: full(inf.latin_design(sub.dim, problem.design_points, problem.design_seed)))
+    else:
+        run_round(first, lambda: first_points)
     mc = problem.mcmc
     mc_args = {k: mc[k] for k in ("walkers", "steps", "burn", "thin")}
 

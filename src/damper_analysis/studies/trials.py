@@ -3,7 +3,7 @@
 A `Simulator` maps design points (the unknowns' values) and packing seeds to target values
 (each in its transformed scale). `DemSimulator` runs each target's case as an ordinary run
 folder through the batch API (`runner.run_batch`), under
-`<workdir>/runs/<case>/<point tag>/seed<seed>`, the point tag a hash of the values of the
+`<workdir>/runs/<case>/<point tag>/<engine>/seed<seed>` (the pipeline's layout, run.smk), the point tag a hash of the values of the
 unknowns that case depends on; a folder whose finished run recorded the same scene is read,
 not run again, so an interrupted calibration resumes where it stopped and two points that
 differ only in unknowns a case does not see share its runs. `ClosedFormSimulator` is the
@@ -155,18 +155,24 @@ class DemSimulator:
     def depends(self) -> np.ndarray:
         return np.array([[a.applies(self.cases[i]) for a in self.applied] for i, _ in self._target_cases()])
 
-    def scene(self, case: Case, values: dict[str, float], seed: int) -> Scene:
-        from damper_analysis.studies.tables import case_scene, compose
+    def overrides(self, case: Case, values: dict[str, float], seed: int) -> dict:
+        """The case's overrides of its base scene at a point and a packing seed."""
+        from damper_analysis.studies.tables import compose
 
         point = {key: values[a.name] for a in self.applied if a.applies(case) for key in a.keys}
-        return case_scene(case.base, compose(case.overrides, point, {"particles.seed": int(seed)}))
+        return compose(case.overrides, point, {"particles.seed": int(seed)})
+
+    def scene(self, case: Case, values: dict[str, float], seed: int) -> Scene:
+        from damper_analysis.studies.tables import case_scene
+
+        return case_scene(case.base, self.overrides(case, values, seed))
 
     def tag(self, case: Case, values: dict[str, float]) -> str:
         seen = {a.name: round(float(values[a.name]), 12) for a in self.applied if a.applies(case)}
         return "p" + hashlib.sha256(json.dumps(seen, sort_keys=True).encode()).hexdigest()[:10]
 
     def folder(self, case: Case, tag: str, seed: int) -> Path:
-        return self.workdir / "runs" / case.name / tag / f"seed{seed}"
+        return self.workdir / "runs" / case.name / tag / self.engine / f"seed{seed}"
 
     def evaluate(self, points: np.ndarray, seeds: Sequence[int]) -> np.ndarray:
         from damper_analysis.runner import BatchRun, run_batch
@@ -210,7 +216,7 @@ class DemSimulator:
                 self._store(out, col, p, s, case, done_run.trace.table, done_run.scene)
             self._record(
                 case,
-                run.outdir.parent.name,
+                run.outdir.parent.parent.name,
                 int(run.outdir.name.removeprefix("seed")),
                 run.outdir,
                 run is not done_run,
