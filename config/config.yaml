@@ -184,3 +184,10 @@ hypotheses:
 # mass and damping and loss factor versus Gamma = A omega^2 / g at two frequencies.
 forced:
   study: config/studies/forced.yaml
+
+# Several unknowns learned at once from a rig's traces or Table 2 (target `joint_calibration`,
+# docs/results/calibration/; not part of `rule all`): the calibration file's first round by the
+# run rule, then its later rounds, posterior, predictive and leave-one-out tables. Off by
+# default (reading the file's traces and planning its runs costs seconds at every start):
+# joint_calibration:
+#   file: config/calibration/synthetic_rig.yaml

@@ -294,4 +294,11 @@ properties:
     properties:
       study: {type: string, description: the forced study file (config/studies/forced.yaml)}
     required: [study]
+  joint_calibration:
+    type: object
+    additionalProperties: false
+    description: a calibration of several unknowns (target `joint_calibration`, not part of `rule all`; docs/results/calibration/)
+    properties:
+      file: {type: string, description: the calibration file (config/calibration/*.yaml)}
+    required: [file]
 required: [studies, engines, seeds, calibration, crosscheck, verification]

@@ -1,0 +1,98 @@
+# A calibration of several unknowns at once (target `joint_calibration`, not part of
+# `rule all`; docs/results/calibration/): the calibration file of config
+# `joint_calibration.file` (config/calibration/*.yaml, damper_analysis.studies.joint_calibration),
+# its first round's runs (the screening's trajectories, or the design) by the one run rule
+# (run.smk, derived below), each model choice's scenes resolved once; then per model the
+# calibration itself (workflow/scripts/joint_calibration.py), which reads those run folders,
+# runs its later rounds (the design after a screening, the refinement points) into folders
+# of the same layout, and writes the posterior, predictive and leave-one-out tables and the
+# figures in results/joint_calibration/<name>/<model>/.
+#   snakemake --profile profiles/default joint_calibration
+from damper_analysis.studies import joint_calibration as jcal_lib
+
+JCAL = config.get("joint_calibration") or {}
+JCAL_STUDY = jcal_lib.load_study(locate(JCAL["file"])) if JCAL else None  # studies/protocol.py
+JCAL_NAME = JCAL_STUDY.spec.name if JCAL_STUDY else "none"
+JCAL_ROOT = f"results/joint_calibration/{JCAL_NAME}"
+JCAL_PLAN = (
+    {
+        (r.keys["model"], r.keys["case"], r.keys["point"], str(r.keys["seed"])): r
+        for r in JCAL_STUDY.planned_runs([JCAL_STUDY.spec.method.engine])
+    }
+    if JCAL_STUDY
+    else {}
+)
+JCAL_RUN = JCAL_ROOT + "/{model}/runs/{case}/{point}/{engine}/seed{seed}"
+JCAL_SCENE = JCAL_ROOT + "/{model}/scenes/{case}/{point}/seed{seed}.yaml"
+JCAL_CONSTRAINTS = {
+    "model": "|".join(JCAL_STUDY.spec.models) if JCAL_STUDY else "(?!)",
+    "point": "p[0-9a-f]{10}",
+    "seed": r"\d+",
+}
+
+
+def jcal_run(w):
+    return JCAL_PLAN[(w.model, w.case, w.point, w.seed)]
+
+
+def jcal_traces(w):
+    """Every first-round run of one model (the calibration's input)."""
+    return [
+        JCAL_RUN.format(model=m, case=c, point=p, engine=run.engine, seed=s) + "/trace.json"
+        for (m, c, p, s), run in JCAL_PLAN.items()
+        if m == w.model
+    ]
+
+
+use rule resolve_scene as jcal_resolve_scene with:
+    input:
+        base=lambda w: workdir_path(jcal_run(w).base),
+        calibration=[],
+    output:
+        JCAL_SCENE,
+    log:
+        JCAL_ROOT + "/{model}/logs/resolve_scene/{case}/{point}/seed{seed}.log",
+    wildcard_constraints:
+        **JCAL_CONSTRAINTS,
+    params:
+        overrides=lambda w: jcal_run(w).overrides,
+
+
+use rule run_case as jcal_run_case with:
+    input:
+        scene=JCAL_SCENE,
+    output:
+        trace=f"{JCAL_RUN}/trace.csv",
+        sidecar=f"{JCAL_RUN}/trace.json",
+        metrics=f"{JCAL_RUN}/metrics.json",
+    log:
+        f"{JCAL_RUN}/run.log",
+    benchmark:
+        JCAL_ROOT + "/{model}/benchmarks/{case}/{point}/{engine}/seed{seed}.tsv"
+    wildcard_constraints:
+        **JCAL_CONSTRAINTS,
+    priority: 0
+
+
+rule jcal_calibrate:
+    input:
+        spec=JCAL["file"] if JCAL else [],
+        runs=jcal_traces,
+    output:
+        record=JCAL_ROOT + "/{model}/calibration.yaml",
+        predictive=JCAL_ROOT + "/{model}/predictive.png",
+    log:
+        JCAL_ROOT + "/{model}/logs/calibrate.log",
+    wildcard_constraints:
+        model=JCAL_CONSTRAINTS["model"],
+    conda:
+        "../envs/damper.yaml"
+    params:
+        root=JCAL_ROOT,
+    script:
+        "../scripts/joint_calibration.py"
+
+
+rule joint_calibration:
+    input:
+        expand(JCAL_ROOT + "/{model}/calibration.yaml", model=list(JCAL_STUDY.spec.models) if JCAL_STUDY else []),
