@@ -157,3 +157,39 @@ def test_pipeline_plans_the_first_round(tmp_path):
     text = out.stdout + out.stderr
     for rule, count in (("jcal_resolve_scene", n), ("jcal_run_case", n), ("jcal_calibrate", 1)):
         assert any(line.split()[:2] == [rule, str(count)] for line in text.splitlines()), (rule, text[-3000:])
+
+
+@pytest.mark.slow
+def test_cli_recovers_a_synthetic_rigs_damper(tmp_path):
+    """`damper calibrate` on a rig trace made by the reference at C = 0.7 N s/m (packing
+    seed 1001, 1 % sensor noise): 4 design points x 2 seeds of a 30-sphere box, the
+    posterior's 90 % credible interval of C, labelled with its kind and n, holds 0.7 and is
+    narrower than half the bounds [0.4, 1.2]; a second trace at another seed, only
+    predicted, lies inside its 90 % predictive intervals. ~10 runs of ~1 CPU-s."""
+    import json
+    import subprocess
+    import sys
+
+    from damper_analysis.studies.tables import case_scene
+    from damper_analysis.studies.trials import synthetic_trace
+
+    scene = ROOT / "config" / "scenes" / "baseline.yaml"
+    sets = {"stiffness_scale": 0.1, "numerics.timestep_fraction": 0.5, "numerics.duration": 1.0, "particles.count": 30}
+    for name, seed in (("rig", 1001), ("other", 1002)):
+        rig = case_scene(scene, {**sets, "container.damper": 0.7, "particles.seed": seed})
+        synthetic_trace(rig, "reference", tmp_path / f"{name}_run", tmp_path / f"{name}.csv", 0.01, seed)
+    damper = Path(sys.executable).with_name("damper")
+    cmd = [str(damper), "calibrate", str(scene), "--measured", str(tmp_path / "rig.csv")]
+    cmd += ["--predict", str(tmp_path / "other.csv"), "--param", "container.damper=0.4:1.2"]
+    cmd += [arg for k, v in sets.items() for arg in ("--set", f"{k}={v}")]
+    cmd += ["--feature", "crossing@0.5", "--feature", "crossing@0.2", "--points", "4", "--rounds", "0"]
+    cmd += ["--steps", "1500", "-o", str(tmp_path / "out"), "--json"]
+    out = subprocess.run(cmd, capture_output=True, text=True, timeout=900)
+    assert out.returncode == 0, out.stderr[-3000:]
+    report = json.loads(out.stdout)["columns"]["measured"]
+    c = next(r for r in report["summary"] if r["unknown"] == "container.damper")
+    assert c["interval"].startswith("90 % credible interval, n = "), c
+    assert c["low"] <= 0.7 <= c["high"] and c["width_share"] < 0.5, c
+    predicted = [r for r in report["predictive"] if r["role"] == "predicted"]
+    assert len(predicted) == 2 and all(r["inside"] for r in predicted), predicted
+    assert (tmp_path / "out" / "corner_measured.png").is_file()
