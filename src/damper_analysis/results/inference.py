@@ -535,6 +535,7 @@ def loo_scores(fit: Fit, *, walkers: int, steps: int, burn: int, thin: int, seed
                 "low": float(lo),
                 "high": float(hi),
                 "inside": bool(lo <= obs.y[j] <= hi),
+                "n_draws": int(pred.draws.size),
                 "z": float((obs.y[j] - np.mean(pred.draws)) / sd) if sd > 0 else math.nan,
                 "log_predictive_density": pred.log_density,
                 "posterior_converged": post.converged,

@@ -467,6 +467,8 @@ def calibrate_jointly(problem: Problem, workdir: str | Path, log: Callable[[str]
                     "low": iv.low,
                     "high": iv.high,
                     "interval": iv.label() + " draws",
+                    "interval_kind": iv.kind,
+                    "n_draws": iv.n,
                     "inside": bool(iv.low <= value <= iv.high) if obs is not None else None,
                     "log_predictive_density": p.log_density,
                     "seed_sd_log": math.sqrt(cov[j, j]),
@@ -481,7 +483,10 @@ def calibrate_jointly(problem: Problem, workdir: str | Path, log: Callable[[str]
                     f = row["target"].split(":")[1]
                     for k in ("observed", "predicted_median", "low", "high"):
                         row[k] = float(untransformed(f, row[k]))
-                    row["interval"] = f"{100 * problem.level:g} % predictive interval, leave-one-out"
+                    row["interval"] = (
+                        f"{100 * problem.level:g} % predictive interval, n = {row['n_draws']} draws, leave-one-out"
+                    )
+                    row["interval_kind"] = "predictive interval"
                     loo.append(row)
         summary = []
         for i, name in enumerate(sub.names):
@@ -497,6 +502,8 @@ def calibrate_jointly(problem: Problem, workdir: str | Path, log: Callable[[str]
                     "low": iv.low,
                     "high": iv.high,
                     "interval": iv.label() + " draws",
+                    "interval_kind": iv.kind,
+                    "n_draws": iv.n,
                     # the interval's share of the bounds: ~0.9 = the targets say nothing of it
                     "width_share": (iv.high - iv.low) / (u.high - u.low),
                     "autocorr_steps": post.autocorr[i],
