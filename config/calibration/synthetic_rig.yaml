@@ -7,7 +7,7 @@ name: synthetic_rig
 description: three unknowns (C, restitution, friction) from one noisy free decay of 30 steel spheres, a 70-sphere decay predicted
 assumptions:
   numerics: E x 0.1 and 0.5 of the softened critical step (the hypothesis study's setting), the cheapest whose decay times sit inside the seed spread
-  truth: C 0.4 N s/m, restitution 0.7, friction 0.3 (inside the bounds, away from them); packing seeds 1001 and 1002, never a design point's
+  truth: C 0.4 N s/m, restitution 0.7, friction 0.3 (inside the bounds, away from them); packing seeds 1001 and 1002, never a design point's; an unknown the screening drops is held at its prior's centre (restitution 0.725, friction 0.35), not at the truth
   reading_error: the crossing of a noisy envelope read to ~1 % of a time (1 % sensor noise on peaks of the release amplitude's order)
 overrides:
   stiffness_scale: 0.1
@@ -20,12 +20,10 @@ parameters:
   - key: [contact.restitution.particle_particle, contact.restitution.particle_wall]
     name: restitution
     bounds: [0.5, 0.95]
-    nominal: 0.7
     why: hard spheres on each other and on steel below 1 m/s, 0.5-0.9 in the literature
   - key: [contact.friction.particle_particle, contact.friction.particle_wall]
     name: friction
     bounds: [0.1, 0.6]
-    nominal: 0.3
     why: dry sliding friction of steel on steel
 targets:
   traces:

@@ -31,7 +31,7 @@ import numpy as np
 import yaml
 
 from damper_analysis.results import inference as inf
-from damper_analysis.results.statistics import draws_interval
+from damper_analysis.results.statistics import Interval, draws_interval
 from damper_analysis.studies.calibration_spec import CalibrationSpec, SpecError, reading_sd_log
 from damper_analysis.studies.protocol import Run, StudyProtocol
 from damper_analysis.studies.trials import Applied, Case, DemSimulator, Simulator, cpu_seconds, untransformed
@@ -341,6 +341,18 @@ class Result:
     columns: list[ColumnResult]
 
 
+def interval_columns(iv: Interval) -> dict:
+    """A table's columns of a draws interval: median, ends, its label, kind and n."""
+    return {
+        "median": iv.estimate,
+        "low": iv.low,
+        "high": iv.high,
+        "interval": iv.label() + " draws",
+        "interval_kind": iv.kind,
+        "n_draws": iv.n,
+    }
+
+
 def _observed(col: Column, cov: np.ndarray, targets: list[str]) -> inf.Observed:
     return inf.Observed(targets, col.y, cov, col.obs_var)
 
@@ -463,12 +475,7 @@ def calibrate_jointly(problem: Problem, workdir: str | Path, log: Callable[[str]
                     "what": problem.labels.get(name, name),
                     "role": "fitted" if col.fitted[j] else "predicted",
                     "observed": value,
-                    "median": iv.estimate,
-                    "low": iv.low,
-                    "high": iv.high,
-                    "interval": iv.label() + " draws",
-                    "interval_kind": iv.kind,
-                    "n_draws": iv.n,
+                    **interval_columns(iv),
                     "inside": bool(iv.low <= value <= iv.high) if obs is not None else None,
                     "log_predictive_density": p.log_density,
                     "seed_sd_log": math.sqrt(cov[j, j]),
@@ -498,12 +505,7 @@ def calibrate_jointly(problem: Problem, workdir: str | Path, log: Callable[[str]
                     "low_bound": u.low,
                     "high_bound": u.high,
                     "mean": float(np.mean(post.draws[:, i])),
-                    "median": iv.estimate,
-                    "low": iv.low,
-                    "high": iv.high,
-                    "interval": iv.label() + " draws",
-                    "interval_kind": iv.kind,
-                    "n_draws": iv.n,
+                    **interval_columns(iv),
                     # the interval's share of the bounds: ~0.9 = the targets say nothing of it
                     "width_share": (iv.high - iv.low) / (u.high - u.low),
                     "autocorr_steps": post.autocorr[i],
