@@ -125,7 +125,7 @@ class RunRecord:
     case: str
     tag: str
     seed: int
-    folder: str
+    folder: str  # relative to the calibration's folder
     reused: bool
     cpu_seconds: float
     error: str
@@ -252,7 +252,7 @@ class DemSimulator:
                 case.name,
                 tag,
                 int(seed),
-                str(outdir),
+                outdir.relative_to(self.workdir).as_posix(),
                 bool(reused),
                 float(cpu),
                 error,

@@ -29,8 +29,22 @@ def corner_figure(
     import corner
 
     q = [(1 - level) / 2, 0.5, (1 + level) / 2]
+    draws = np.asarray(draws)
+    if draws.shape[1] == 1:  # one unknown: its histogram (corner's truth lines need two)
+        fig, ax = plt.subplots(figsize=(4.2, 3.2))
+        ax.hist(draws[:, 0], bins=40, range=bounds[0] if bounds else None, color="0.35", histtype="step")
+        for v in np.quantile(draws[:, 0], q):
+            ax.axvline(v, color="0.35", ls="--", lw=1)
+        if truths is not None:
+            ax.axvline(truths[0], color="#4682b4", lw=2)
+        ax.set_xlabel(names[0])
+        ax.set_yticks([])
+        truth = ", truth solid" if truths is not None else ""
+        ax.set_title(f"{title or names[0]}\n{100 * level:g} % credible interval dashed{truth}", fontsize=9)
+        save(fig, path)
+        return Path(path)
     fig = corner.corner(
-        np.asarray(draws),
+        draws,
         labels=[n.replace("container.damper", "C") for n in names],
         range=list(bounds) if bounds else None,
         quantiles=q,
@@ -64,7 +78,7 @@ def predictive_figure(panels: dict[str, list[dict]], path: str | Path, *, unit: 
                 ax.plot([r["loo_low"], r["loo_high"]], [y - 0.12] * 2, color="C1", lw=3, solid_capstyle="butt")
             if r.get("observed") is not None and math.isfinite(r["observed"]):
                 ax.plot(r["observed"], y, "kx", ms=7, mew=2)
-        ax.set_yticks(ys, [r["target"].split(":")[0] for r in rows], fontsize=8)
+        ax.set_yticks(ys, [r["target"] for r in rows], fontsize=8)
         ax.set_xlabel(f"value ({unit})")
         ax.set_title(name, fontsize=10)
         ax.grid(axis="x", alpha=0.3)
