@@ -7,7 +7,7 @@
 name: table2
 description: Table 2's decay times, C per study and the shared restitution and friction, on the reference solver
 assumptions:
-  numerics: the hypothesis study's setting (config/studies/hypotheses.yaml), E x 0.1 and 0.5 of the softened critical step, whose decay-time error (+2.4 +/- 14 % on the reference, not resolved) is below the seed spread
+  numerics: the hypothesis study's setting (config/studies/hypotheses.yaml), E x 0.1 and 0.5 of the softened critical step, whose decay-time error on the reference, +2.4 % (95 % paired t-CI [-27.7, +32.5], n = 3; config/studies/hypotheses.yaml), is not resolved from the seed spread
   measure: the two-regime fit's time to 5 % (as the hypothesis study), which exists for a run cut before its tail reaches 5 %, so every trial runs only 1.6 x the case's paper time
   reading_error: Table 2 prints 0.1 s steps; a printed value is the true one rounded, uniform within +-0.05 s, sd 0.029 s
   restitution and friction: one value for every contact (pp and pw), as the base scene assumes; bounds from the literature ranges the base scene cites
