@@ -29,6 +29,7 @@ include: "workflow/rules/stability.smk"
 include: "workflow/rules/hypotheses_inputs.smk"
 include: "workflow/rules/hypotheses.smk"
 include: "workflow/rules/forced.smk"
+include: "workflow/rules/joint_calibration_inputs.smk"
 include: "workflow/rules/joint_calibration.smk"
 
 

@@ -8,41 +8,6 @@
 # of the same layout, and writes the posterior, predictive and leave-one-out tables and the
 # figures in results/joint_calibration/<name>/<model>/.
 #   snakemake --profile profiles/default joint_calibration
-from damper_analysis.studies import joint_calibration as jcal_lib
-
-JCAL = config.get("joint_calibration") or {}
-JCAL_STUDY = jcal_lib.load_study(locate(JCAL["file"])) if JCAL else None  # studies/protocol.py
-JCAL_NAME = JCAL_STUDY.spec.name if JCAL_STUDY else "none"
-JCAL_ROOT = f"results/joint_calibration/{JCAL_NAME}"
-JCAL_PLAN = (
-    {
-        (r.keys["model"], r.keys["case"], r.keys["point"], str(r.keys["seed"])): r
-        for r in JCAL_STUDY.planned_runs([JCAL_STUDY.spec.method.engine])
-    }
-    if JCAL_STUDY
-    else {}
-)
-JCAL_RUN = JCAL_ROOT + "/{model}/runs/{case}/{point}/{engine}/seed{seed}"
-JCAL_SCENE = JCAL_ROOT + "/{model}/scenes/{case}/{point}/seed{seed}.yaml"
-JCAL_CONSTRAINTS = {
-    "model": "|".join(JCAL_STUDY.spec.models) if JCAL_STUDY else "(?!)",
-    "point": "p[0-9a-f]{10}",
-    "seed": r"\d+",
-}
-
-
-def jcal_run(w):
-    return JCAL_PLAN[(w.model, w.case, w.point, w.seed)]
-
-
-def jcal_traces(w):
-    """Every first-round run of one model (the calibration's input)."""
-    return [
-        JCAL_RUN.format(model=m, case=c, point=p, engine=run.engine, seed=s) + "/trace.json"
-        for (m, c, p, s), run in JCAL_PLAN.items()
-        if m == w.model
-    ]
-
 
 use rule resolve_scene as jcal_resolve_scene with:
     input:
@@ -51,7 +16,7 @@ use rule resolve_scene as jcal_resolve_scene with:
     output:
         JCAL_SCENE,
     log:
-        JCAL_ROOT + "/{model}/logs/resolve_scene/{case}/{point}/seed{seed}.log",
+        f"{JCAL_ROOT}/{{model}}/logs/resolve_scene/{{case}}/{{point}}/seed{{seed}}.log",
     wildcard_constraints:
         **JCAL_CONSTRAINTS,
     params:
@@ -68,7 +33,7 @@ use rule run_case as jcal_run_case with:
     log:
         f"{JCAL_RUN}/run.log",
     benchmark:
-        JCAL_ROOT + "/{model}/benchmarks/{case}/{point}/{engine}/seed{seed}.tsv"
+        f"{JCAL_ROOT}/{{model}}/benchmarks/{{case}}/{{point}}/{{engine}}/seed{{seed}}.tsv"
     wildcard_constraints:
         **JCAL_CONSTRAINTS,
     priority: 0
@@ -79,20 +44,18 @@ rule jcal_calibrate:
         spec=JCAL["file"] if JCAL else [],
         runs=jcal_traces,
     output:
-        record=JCAL_ROOT + "/{model}/calibration.yaml",
-        predictive=JCAL_ROOT + "/{model}/predictive.png",
+        record=f"{JCAL_ROOT}/{{model}}/calibration.yaml",
+        predictive=f"{JCAL_ROOT}/{{model}}/predictive.png",
     log:
-        JCAL_ROOT + "/{model}/logs/calibrate.log",
+        f"{JCAL_ROOT}/{{model}}/logs/calibrate.log",
     wildcard_constraints:
         model=JCAL_CONSTRAINTS["model"],
     conda:
         "../envs/damper.yaml"
-    params:
-        root=JCAL_ROOT,
     script:
         "../scripts/joint_calibration.py"
 
 
 rule joint_calibration:
     input:
-        expand(JCAL_ROOT + "/{model}/calibration.yaml", model=list(JCAL_STUDY.spec.models) if JCAL_STUDY else []),
+        expand(f"{JCAL_ROOT}/{{model}}/calibration.yaml", model=list(JCAL_STUDY.spec.models) if JCAL_STUDY else []),

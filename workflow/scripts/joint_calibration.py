@@ -11,7 +11,7 @@ sm = snakemake
 with logged(sm):
     study = load_study(sm.input.spec)
     model = sm.wildcards.model
-    root = Path(sm.params.root)
+    root = Path(sm.output.record).parent.parent  # results/joint_calibration/<name>
     result = calibrate_jointly(study.problem(model, root), root / model)
     for figure in write_figures(result, root / model):
         print(f"figure: {figure}")
