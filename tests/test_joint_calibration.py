@@ -66,6 +66,8 @@ BASE = {
         ({"method": {"seeds": [1, 1], "design": {"points": 6}, "budget_runs": 9}}, "given twice"),
         ({"targets": {}}, "give a `table`, `traces` or both"),
         ({"colour": "red"}, "colour: Extra inputs are not permitted"),
+        ({"name": "../x"}, "name: .*path separator"),
+        ({"models": {"a b": {}}}, "models.a b.*outside the allowed set"),
     ],
 )
 def test_spec_refuses(change, message):

@@ -27,12 +27,12 @@ from typing import Annotated, Literal
 
 from pydantic import Field, field_validator, model_validator
 
+from damper_analysis.model.names import Name
 from damper_analysis.studies.protocol import Spec, load_spec, validate_spec
 from damper_analysis.studies.tables import StudyError
 
 Number = Annotated[float, Field(allow_inf_nan=False)]
 Count = Annotated[int, Field(ge=0)]
-NAME = r"^[A-Za-z0-9_.+-]+$"  # a name that becomes a folder
 FEATURE = re.compile(r"^(crossing|fit)@(0?\.\d+|1e-\d+)$|^(amplitude|phase)$")
 SpecError = StudyError  # a calibration file that cannot be used (the message names the field)
 
@@ -95,7 +95,7 @@ class Table(Spec):
 class Trace(Spec):
     """A measured trace as targets: the scene that models the rig and its features."""
 
-    name: str = Field(pattern=NAME)
+    name: Name
     scene: str
     measured: str = Field(description="the rig's CSV (results/measured.py): t and x or a, units in brackets")
     overrides: dict = Field(default_factory=dict)
@@ -172,11 +172,11 @@ class Method(Spec):
 
 
 class CalibrationSpec(Spec):
-    name: str = Field(pattern=NAME)
+    name: Name
     description: str = ""
     assumptions: dict[str, str] = Field(default_factory=dict)
     overrides: dict = Field(default_factory=dict, description="every run (e.g. the pipeline's numerics)")
-    models: dict[str, dict] = Field(default_factory=lambda: {"default": {}}, description="model choice -> overrides")
+    models: dict[Name, dict] = Field(default_factory=lambda: {"default": {}}, description="model choice -> overrides")
     parameters: list[Parameter] = Field(min_length=1)
     targets: Targets
     method: Method
@@ -186,9 +186,6 @@ class CalibrationSpec(Spec):
         labels = [p.label for p in self.parameters]
         if len(set(labels)) != len(labels):
             raise ValueError(f"parameters: names {labels} repeat; give `name:` to tell them apart")
-        for m in self.models:
-            if not re.fullmatch(r"[A-Za-z0-9_.+-]+", m):
-                raise ValueError(f"models: name {m!r}; allowed characters A-Z a-z 0-9 _ . + -")
         return self
 
 
