@@ -31,7 +31,7 @@ def studies() -> list[StudyProtocol]:
     ("base_scene: a.yaml\ndefaults: {max_overlap_ratio: -1, balance_tolerance: 1.0e-3, ci: {}}\ncases: {}\n",
      ["defaults.max_overlap_ratio", "greater than 0", "got -1"]),
     ("base_scene: a.yaml\nbase_scene: b.yaml\n", ["given twice"]),
-    ("base_scene: a.yaml\ndefaults: {max_overlap_ratio: 0.05, balance_tolerance: 1.0e-3, ci: {}}\n"
+    ("base_scene: a.yaml\ndefaults: {max_overlap_ratio: 0.05, balance_tolerance: 1.0e-3, gain_tolerance: 1.0e-3, ci: {}}\n"
      "cases: {a: {why: x, per_engine: {lammps: {}}}}\n", ["per_engine: 'lammps' is not an engine"]),
 ])  # fmt: skip
 def test_a_study_file_is_refused_naming_the_field(tmp_path, text, fragments):
