@@ -319,7 +319,9 @@ def test_failing_case_names_its_log_and_leaves_no_result(tmp_path):
     # An unstable step the scene explicitly allows: it passes validation and blows up in
     # the engine at run time (the reference solver detects the blow-up: NaN/inf, an escape
     # or energy growth, whichever comes first, and raises).
-    boom = {"numerics.allow_unstable_timestep": True, "numerics.timestep": 2e-4, "numerics.timestep_fraction": None}
+    # 5e-5 s: 18x the contacts' stability limit (2.8e-6 s), yet 200 steps a period of the box (a step that
+    # cannot resolve the box is refused at planning, tests/test_hostile_files.py)
+    boom = {"numerics.allow_unstable_timestep": True, "numerics.timestep": 5e-5, "numerics.timestep_fraction": None}
     cfg = _mini(tmp_path, {"ok": {}, "boom": boom})
     out = snakemake(tmp_path, *_targets(["ok", "boom"]), configfile=cfg)
     text = out.stdout + out.stderr
