@@ -14,17 +14,21 @@ from damper_analysis.studies.figures import forced as forced_figures
 from damper_analysis.studies.figures import paper as plots
 
 
-@pytest.fixture
-def captured(monkeypatch):
-    """The figure a plot function made, drawn, instead of written to a file."""
+def drawn_instead_of_saved(monkeypatch, module) -> list:
+    """The figures `module`'s plot functions make, drawn, instead of written to a file."""
     figures = []
 
     def keep(fig, out):
         fig.canvas.draw()
         figures.append(fig)
 
-    monkeypatch.setattr(plots, "save", keep)
+    monkeypatch.setattr(module, "save", keep)
     return figures
+
+
+@pytest.fixture
+def captured(monkeypatch):
+    return drawn_instead_of_saved(monkeypatch, plots)
 
 
 def data_points_in(ax, box) -> list:
@@ -81,15 +85,7 @@ def test_table2_legend_covers_no_point(captured):
 # ----------------------------------------------------------------- the forced study's figures
 @pytest.fixture
 def drawn(monkeypatch):
-    """The figures the forced study's plot functions made, drawn, instead of written."""
-    figures = []
-
-    def keep(fig, out):
-        fig.canvas.draw()
-        figures.append(fig)
-
-    monkeypatch.setattr(forced_figures, "save", keep)
-    return figures
+    return drawn_instead_of_saved(monkeypatch, forced_figures)
 
 
 def _forced_summary() -> pd.DataFrame:
