@@ -9,6 +9,7 @@
 # figures in results/joint_calibration/<name>/<model>/.
 #   snakemake --profile profiles/default joint_calibration
 
+
 use rule resolve_scene as jcal_resolve_scene with:
     input:
         base=lambda w: workdir_path(jcal_run(w).base),
