@@ -51,6 +51,11 @@ def _numba_cache() -> None:
 
 
 _numba_cache()
+# numba's threading layer: OpenMP before TBB (why: solver.py, THREADING_LAYER_PRIORITY). Set
+# in the environment as well as in numba.config, because numba re-reads its config from the
+# environment whenever a NUMBA_* variable changes (the cache folder above, a caller's), and
+# a config attribute alone then falls back to numba's default, TBB first.
+os.environ.setdefault("NUMBA_THREADING_LAYER_PRIORITY", "omp tbb workqueue")
 
 from .problem import Problem  # noqa: E402 (after the cache folder is settled)
 from .restitution import achieved_restitution, law_coefficient_for_restitution  # noqa: E402

@@ -53,9 +53,13 @@ def test_every_engine_run_is_the_one_run_rule():
     ]
     assert scripts == ["run.smk"]
     derived = {m for text in rules.values() for m in re.findall(r"^use rule run_case as (\w+) with:", text, re.M)}
-    assert derived == {"run_verification", "run_stability_case", "hyp_run_case", "forced_run_case", "run_accuracy_bed"}
+    assert derived == {
+        "run_verification", "run_stability_case", "hyp_run_case", "forced_run_case", "run_accuracy_bed", "jcal_run_case"
+    }  # fmt: skip
     resolved = {m for text in rules.values() for m in re.findall(r"^use rule resolve_scene as (\w+) with:", text, re.M)}
-    assert resolved == {"resolve_verification", "resolve_stability_case", "hyp_resolve_scene", "resolve_forced_case"}
+    assert resolved == {
+        "resolve_verification", "resolve_stability_case", "hyp_resolve_scene", "resolve_forced_case", "jcal_resolve_scene"
+    }  # fmt: skip
     assert not (ROOT / "workflow" / "scripts" / "stability_run.py").exists()
     assert not (ROOT / "workflow" / "scripts" / "forced_run.py").exists()
 

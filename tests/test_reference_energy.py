@@ -2,6 +2,11 @@
 reference solver."""
 
 import math
+import os
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -233,6 +238,24 @@ def test_two_threads_give_the_bits_of_one():
         np.testing.assert_array_equal(one.columns[k], two.columns[k], err_msg=k)
     for k in one.particles:
         np.testing.assert_array_equal(one.particles[k], two.particles[k], err_msg=k)
+
+
+def test_openmp_stays_first_when_numba_reloads_its_config():
+    """numba re-reads its config from the environment when a NUMBA_* variable changes (a
+    test or a caller setting NUMBA_CACHE_DIR); the OpenMP-first priority must survive that,
+    or the threaded kernels start on TBB (~150 us a region here). Once seen in the suite:
+    a threaded run after tests/test_hostile_results.py's cache-folder test got TBB."""
+    code = (
+        "import os, numpy as np, numba, reference_solver\n"
+        "os.environ['NUMBA_CACHE_DIR'] = os.environ['NUMBA_CACHE_DIR'] + '-changed'\n"
+        "f = numba.njit(parallel=True)(lambda a: a.sum())\n"
+        "f(np.ones(10)); print(numba.threading_layer())\n"
+    )
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(Path(tempfile.mkdtemp()) / "cache")}
+    env.pop("NUMBA_THREADING_LAYER_PRIORITY", None)
+    out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, timeout=300)
+    assert out.returncode == 0, out.stderr[-2000:]
+    assert out.stdout.split()[-1] == "omp"
 
 
 def test_each_thread_s_share_of_blocks_is_spread_over_the_bed():
