@@ -78,10 +78,10 @@ def test_runtime_of_a_long_run_by_hand():
     assert r.run_minutes(s, "liggghts", ranks=2) == 100
     assert r.run_minutes(s, "reference", runs=16) == 1354
     # memory, with 20 s / 1 ms + 2 = 20,002 trace rows of 2 kB: YADE (700 + 16 kB x 70
-    # + 39.1) x 1.5 = 1110.3 -> 1111 MB; LIGGGHTS on 2 ranks (500 + 2 kB x 70 + 39.1 + 40)
-    # x 1.5 = 868.8 -> 869 MB
+    # + 39.1) x 1.5 = 1110.3 -> 1111 MB; LIGGGHTS on 2 ranks (750 + 2 kB x 70 + 39.1 + 40)
+    # x 1.5 = 1243.8 -> 1244 MB
     assert r.run_mem_mb(s, "yade") == 1111
-    assert r.run_mem_mb(s, "liggghts", ranks=2) == 869
+    assert r.run_mem_mb(s, "liggghts", ranks=2) == 1244
 
 
 def test_memory_grows_with_particles_and_ranks():
@@ -100,7 +100,8 @@ def test_memory_covers_the_measured_job_footprint():
     measured = {"reference": 444, "yade": 687}
     for engine, mb in measured.items():
         assert r.run_mem_mb(s, engine) >= 1.2 * mb
-    assert r.run_mem_mb(s, "liggghts", ranks=2) >= 1.2 * 535
+    # LIGGGHTS on 2 ranks: killed at 919-937 MB summed RSS (Slurm's accounting) on 2026-12-25
+    assert r.run_mem_mb(s, "liggghts", ranks=2) >= 1.2 * 937
 
 
 @pytest.mark.parametrize("engine", sorted(r.COSTS))

@@ -1,9 +1,13 @@
 # Helpers of joint_calibration.smk: the calibration file as loaded (a study,
 # studies/protocol.py), its paths and plan, and the input/params functions of its rules.
 # No rules here (snakemake --lint).
-from damper_analysis.studies import joint_calibration as jcal_lib
-
 JCAL = config.get("joint_calibration") or {}
+if JCAL:
+    # imported only when the calibration is asked for: the inference stack (scipy.stats,
+    # ~65 MB resident) would otherwise be in every snakemake process, the one inside each
+    # Slurm job too, where it pushed a LIGGGHTS job past its estimated memory
+    from damper_analysis.studies import joint_calibration as jcal_lib
+
 JCAL_STUDY = jcal_lib.load_study(locate(JCAL["file"])) if JCAL else None  # studies/protocol.py
 JCAL_NAME = JCAL_STUDY.spec.name if JCAL_STUDY else "none"
 JCAL_ROOT = f"results/joint_calibration/{JCAL_NAME}"

@@ -71,8 +71,11 @@ class EngineCost:
 COSTS = {
     # start-up: numba's compile when its cache is cold (~20 s); LIGGGHTS and YADE start in a few s
     "reference": EngineCost(fixed_us=2.0, particle_us=0.33, startup_s=30.0, base_mb=450.0, particle_kb=2.0),
+    # LIGGGHTS' base: the whole job on 2 ranks with 6-12 spheres was killed by Slurm's
+    # accounting at 919-937 MB (the sum of its processes' RSS: snakemake, the run script,
+    # mpirun in its private network namespace, the ranks), where 535 MB was measured before
     "liggghts": EngineCost(
-        fixed_us=8.0, particle_us=0.073, startup_s=20.0, base_mb=500.0, particle_kb=2.0, rank_mb=40.0
+        fixed_us=8.0, particle_us=0.073, startup_s=20.0, base_mb=750.0, particle_kb=2.0, rank_mb=40.0
     ),
     "yade": EngineCost(fixed_us=7.0, particle_us=0.50, startup_s=20.0, base_mb=700.0, particle_kb=16.0),
 }
