@@ -7,7 +7,7 @@ import pandas as pd
 import yaml
 
 from damper_analysis.studies.accuracy import setting_table
-from damper_analysis.studies.accuracy_pooled import HEADLINE, common_setting, study_tables, summary_markdown
+from damper_analysis.studies.accuracy_pooled import HEADLINE, recommended_record, study_tables, summary_markdown
 from damper_analysis.studies.figures.accuracy import accuracy_figure
 from damper_analysis.studies.job import logged
 
@@ -46,21 +46,9 @@ with logged(sm):
         }
         for e, g in runs.groupby("engine", sort=False)
     }
-    rec = {
-        "converged": list(converged),
-        "targets": list(p.targets),
-        "orders": orders,
-        "runs": per_engine,
-        "fits": fits,
-        "recommended": {
-            str(e): {
-                str(m): g.drop(columns=["engine", "measure"]).to_dict(orient="records")
-                for m, g in ge.groupby("measure", sort=False)
-            }
-            for e, ge in recs.groupby("engine", sort=False)
-        },
-        "all_engines": common_setting(recs, settings, list(p.targets)),
-    }
+    rec = recommended_record(
+        recs, settings, converged=converged, targets=p.targets, orders=orders, runs=per_engine, fits=fits
+    )
     with open(sm.output.recommended, "w") as f:
         yaml.safe_dump(rec, f, sort_keys=False)
     with open(sm.output.summary, "w") as f:

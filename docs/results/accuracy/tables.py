@@ -119,21 +119,9 @@ per_engine = {
     }
     for e, g in runs_df.groupby("engine", sort=False)
 }
-rec = {
-    "converged": list(converged),
-    "targets": targets,
-    "orders": orders,
-    "runs": per_engine,
-    "fits": fits,
-    "recommended": {
-        str(e): {
-            str(m): g.drop(columns=["engine", "measure"]).to_dict(orient="records")
-            for m, g in ge.groupby("measure", sort=False)
-        }
-        for e, ge in recs.groupby("engine", sort=False)
-    },
-    "all_engines": P.common_setting(recs, settings, targets),
-}
+rec = P.recommended_record(
+    recs, settings, converged=converged, targets=targets, orders=orders, runs=per_engine, fits=fits
+)
 with open(OUT / "recommended.yaml", "w") as f:
     yaml.safe_dump(rec, f, sort_keys=False)
 with open(OUT / "summary.md", "w") as f:

@@ -281,6 +281,36 @@ def study_tables(
 HEADLINE = ("e_diss_3periods", "decay_time")  # the measures one setting for every engine must hold
 
 
+def recommended_record(
+    recs: pd.DataFrame,
+    settings: pd.DataFrame,
+    *,
+    converged: Sequence[str],
+    targets: Sequence[float],
+    orders: dict,
+    runs: dict,
+    fits: dict,
+) -> dict:
+    """recommended.yaml: the converged setting, the targets, the step orders used, what ran
+    (`runs`, per engine), the fits, per engine and measure the recommendations (`recs`
+    rows), and the one setting for every engine (common_setting)."""
+    return {
+        "converged": list(converged),
+        "targets": list(targets),
+        "orders": orders,
+        "runs": runs,
+        "fits": fits,
+        "recommended": {
+            str(e): {
+                str(m): g.drop(columns=["engine", "measure"]).to_dict(orient="records")
+                for m, g in ge.groupby("measure", sort=False)
+            }
+            for e, ge in recs.groupby("engine", sort=False)
+        },
+        "all_engines": common_setting(recs, settings, list(targets)),
+    }
+
+
 def common_setting(recs: pd.DataFrame, settings: pd.DataFrame, targets: Sequence[float]) -> dict:
     """Per target, the one setting that holds it on every engine for the HEADLINE measures
     (the pipeline runs every engine at one setting), the cheapest by the engines' summed
