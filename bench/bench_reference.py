@@ -14,11 +14,14 @@ packing's 5-6), five pairs per sphere in the Verlet list.  (A simple cubic latti
 into standing columns, one contact per sphere: not the scene the goals name.)
 Prints one table: microseconds per step and per particle-step (CPU time of the one-thread
 run; elapsed time per thread count, which grows on a busy machine), open contacts per
-particle, the process peak RSS; then the goals at 7,000 spheres: us per particle-step
-(<= 0.12), LAMMPS gran/hertz/history's time over the reference's (>= 1.5), all but the pair
-pass (<= 0.03 us per particle-step, --parts), the two-thread speed-up (>= 1.7, elapsed
-time).  The load average is printed: on a machine shared with other jobs the thread
-speed-up measures the sharing, not the kernels.  Each timing is the fastest of --repeat
+particle, the process peak RSS ("-": a thread count not timed at that size, see
+--thread-sizes); then the goals side by side, each with its measured value: at 7,000
+spheres us per particle-step (<= 0.12), LAMMPS gran/hertz/history's time over the
+reference's (>= 1.5), all but the pair pass (<= 0.03 us per particle-step, --parts), the
+two-thread speed-up (>= 1.7, elapsed time, at the --thread-sizes); at 70 spheres LIGGGHTS'
+time over the reference's (bench_engines' goal of 5x, here on the settled bed).  The load
+average is printed: on a machine shared with other jobs the thread speed-up measures the
+sharing, not the kernels.  Each timing is the fastest of --repeat
 runs, the rows taken in turn in every round: on the 2-core KVM machine the same run's time
 varies by up to 1.5x from minute to minute (the host's other guests), so one run each
 would compare the host's moments, not the rows.
@@ -44,12 +47,15 @@ printed beside the reference's, so that a different bed shows.
 
     .venv/bin/python bench/bench_reference.py [--sizes 70 700 7000 10000] [--steps 1000]
                                               [--settle 0.003] [--threads 1 2] [--repeat 8]
+                                              [--thread-sizes 7000]
                                               [--no-liggghts] [--liggghts-settle 0.002]
                                               [--no-lammps] [--lammps-settle 2000] [--no-parts]
 
---parts (on by default): where one serial step's time goes at the --thread-sizes (step_parts):
-the pair pass, the walls (with the gather and the closing kick), the power samples and the
-rest, and what all but the pair pass costs per particle-step.
+--parts (on by default): where one serial step's time goes at every size (step_parts, each
+part in a compiled loop, CPU time): the pair pass, the walls (with the gather and the closing
+kick), the power samples, the list builds (a build's cost times builds a step) and the rest
+(half kick, drift, box, neighbour check, trapezoid), and what all but the pair pass costs
+per particle-step.
 """
 
 from __future__ import annotations
@@ -76,6 +82,7 @@ GOAL_US_PER_PARTICLE_STEP = 0.12  # at 7,000 spheres, one thread
 GOAL_REST_US_PER_PARTICLE_STEP = 0.03  # the same, all but the pair pass
 GOAL_SPEEDUP_TWO_THREADS = 1.7
 GOAL_LAMMPS_RATIO = 1.5  # LAMMPS gran/hertz/history's time over the reference's, same bed
+GOAL_LIGGGHTS_RATIO_70 = 5.0  # bench_engines.GOAL_RATIO's goal, here on the settled 70-sphere bed
 
 
 def settled_bed(n: int, settle: float, dt: float) -> dict:
@@ -282,16 +289,27 @@ def lammps_timed(n: int, bed: dict, steps: int, dt: float, settle_steps: int, st
     )
 
 
-def step_parts(n: int, bed: dict, dt: float, calls: int, repeat: int) -> dict:
-    """Where one serial step's time goes, in us: the whole step and its parts, the pair
-    pass, the walls (with the gather and the closing half kick) and the power samples of the
-    tallies, and what is left (half kick and drift, box, neighbour check, trapezoid). The
-    kernels and structures are caught from the solver's own run (make_stepper wrapped for
-    its length), CPU time. The step is timed as `calls` steps in one call; each part is
-    called `calls` times from Python, less the cost of a call that does nothing (run_steps
-    of 0 steps: numba unboxing the structures, ~20-100 us, more than a small bed's step).
-    Fastest of `repeat` rounds. The walls are called without the kick (dth = 0) so that the
-    bed stays as it is."""
+def in_loop(fn, arity: int):
+    """A compiled loop that calls the compiled `fn` (arity arguments) `calls` times: a
+    part's time without numba's unboxing of the structures at every call from Python
+    (~20-100 us, more than a small bed's whole step)."""
+    from numba import njit
+
+    names = ", ".join(f"a{k}" for k in range(arity))
+    scope = {"fn": fn}
+    exec(f"def loop(calls, {names}):\n    for _ in range(calls):\n        fn({names})\n", scope)
+    return njit(scope["loop"])
+
+
+def step_parts(n: int, bed: dict, dt: float, repeat: int) -> dict:
+    """Where one serial step's time goes, in us: the whole step (run_steps) and its parts,
+    the pair pass, the walls (with the gather and the closing half kick), the power samples
+    of the tallies and a neighbour-list build, each called in a compiled loop (in_loop), CPU
+    time, fastest of `repeat` rounds; what is left is the half kick and drift, the box, the
+    neighbour check and the trapezoid. The kernels and structures are caught from the
+    solver's own run (make_stepper wrapped for its length). The parts are called with no
+    history increment and the walls without the kick (dt_history = dth = 0), so that the
+    bed stays as it is; each timing runs ~2e6 / n calls."""
     import time
 
     caught: dict = {}
@@ -314,29 +332,36 @@ def step_parts(n: int, bed: dict, dt: float, calls: int, repeat: int) -> dict:
     kern = caught["kern"]
     hold, bodies, nb, walls, pc, wc, prm, box, tallies = caught["state"]
     state = caught["state"]
-
-    calls_of = {
-        "call": lambda: kern.run_steps(0, *state),
-        "pair pass": lambda: kern.pair_pass(dt, bodies, nb, pc, prm, tallies),
-        "walls": lambda: kern.wall_pass(dt, 0.0, bodies, nb, walls, wc, prm, box, tallies),
-        "powers": lambda: kern.sample_powers(hold, bodies, nb, pc, wc, prm, box, tallies, tallies.pnow),
+    calls = max(100, 2_000_000 // n)
+    parts = {
+        "pair pass": (kern.pair_pass, (0.0, bodies, nb, pc, prm, tallies)),
+        "walls": (kern.wall_pass, (0.0, 0.0, bodies, nb, walls, wc, prm, box, tallies)),
+        "powers": (kern.sample_powers, (hold, bodies, nb, pc, wc, prm, box, tallies, tallies.pnow)),
+        "build": (kern.neighbours, (bodies, nb, prm, box, tallies.st)),
     }
-    for call in calls_of.values():  # compile the parts' own entry points untimed
-        call()
-    best = dict.fromkeys(calls_of, math.inf)
-    best["step"] = math.inf
+    loops = {name: (in_loop(fn, len(args)), args) for name, (fn, args) in parts.items()}
+    for loop, args in loops.values():  # compile untimed
+        loop(1, *args)
+    best = dict.fromkeys(["step", *loops], math.inf)
+    builds, stepped = int(nb.meta[1]), 0
     for _ in range(repeat):
         t0 = time.process_time()
         kern.run_steps(calls, *state)
+        stepped += calls
         best["step"] = min(best["step"], 1e6 * (time.process_time() - t0) / calls)
-        for name, call in calls_of.items():
+        for name, (loop, args) in loops.items():
+            m = max(1, calls // 20) if name == "build" else calls
             t0 = time.process_time()
-            for _ in range(calls):
-                call()
-            best[name] = min(best[name], 1e6 * (time.process_time() - t0) / calls)
-    for name in ("pair pass", "walls", "powers"):
-        best[name] -= best["call"]
-    return dict(best, pairs=int(nb.meta[0]), touching=int(pc.count.sum()), wall_contacts=int(wc.count.sum()))
+            loop(m, *args)
+            best[name] = min(best[name], 1e6 * (time.process_time() - t0) / m)
+    return dict(
+        best,
+        builds_per_step=(int(nb.meta[1]) - builds) / stepped,
+        pairs=int(nb.meta[0]),
+        touching=int(pc.count.sum()),
+        wall_contacts=int(wc.count.sum()),
+        calls=calls,
+    )
 
 
 def fastest(runs: dict, repeat: int) -> dict:
@@ -363,7 +388,10 @@ def main(argv=None):
     ap.add_argument("--settle", type=float, default=0.003, help="untimed settling time (s)")
     ap.add_argument("--threads", type=int, nargs="+", default=[1, 2])
     ap.add_argument(
-        "--thread-sizes", type=int, nargs="+", default=[7000], help="sizes also timed on the further thread counts"
+        "--thread-sizes",
+        type=int,
+        nargs="+",
+        help="sizes also timed on the further thread counts (default: 7,000 if among --sizes, else the largest)",
     )
     ap.add_argument("--dt", type=float, default=2e-7)
     ap.add_argument("--repeat", type=int, default=8, help="rounds; each time is the fastest round's")
@@ -386,9 +414,11 @@ def main(argv=None):
         "--parts",
         action=argparse.BooleanOptionalAction,
         default=True,
-        help="print where a serial step's time goes at the --thread-sizes",
+        help="print where a serial step's time goes at every size",
     )
     a = ap.parse_args(argv)
+    if a.thread_sizes is None:  # a column of a thread count is timed at these sizes only ("-" elsewhere)
+        a.thread_sizes = [7000] if 7000 in a.sizes else [max(a.sizes)]
     if not shutil.which(LAMMPS):
         print(f"LAMMPS rows: no `{LAMMPS}` here; they need Debian's package lammps (apt-get install lammps)")
         a.lammps = False
@@ -430,13 +460,13 @@ def main(argv=None):
             n=n,
             us_step=one["cpu_us_step"],
             contacts=one["contacts"],
-            wall={t: runs[t]["wall_us_step"] if t in runs else math.nan for t in a.threads},
+            wall={t: runs[t]["wall_us_step"] for t in a.threads if t in runs},
             liggghts=lig,
             lammps=lmp,
         )
         rows.append(row)
         line = f"{n:>9} {row['us_step']:>9.1f} {row['us_step'] / n:>19.4f} {row['contacts']:>18.2f}"
-        line += "".join(f" {row['wall'][th]:>17.1f}" for th in a.threads)
+        line += "".join(f" {row['wall'][th]:>17.1f}" if th in runs else f" {'-':>17}" for th in a.threads)
         if lig:
             line += f" {lig['us_step'] / n:>27.4f} {lig['contacts']:>21.2f} {lig['us_step'] / row['us_step']:>17.2f}x"
         for q in lmp.values():
@@ -453,51 +483,75 @@ def main(argv=None):
         )
         + ")"
     )
+    parts = {}
     if a.parts:
-        print("where one serial step's time goes (us; fastest of the rounds, 100 calls each, less a call's cost):")
-        for n in a.thread_sizes:
-            if n not in a.sizes:
-                continue
-            q = step_parts(n, beds[n], a.dt, 100, a.repeat)
+        print(
+            "where one serial step's time goes (us; CPU time, fastest of the rounds, each part in a compiled loop; "
+            "the rest: half kick, drift, box, neighbour check, trapezoid):"
+        )
+        for n in a.sizes:
+            q = parts[n] = step_parts(n, beds[n], a.dt, a.repeat)
             pair = q["pair pass"]
-            rest = q["step"] - pair - q["walls"] - q["powers"]
+            build = q["build"] * q["builds_per_step"]
+            rest = q["step"] - pair - q["walls"] - q["powers"] - build
             print(
-                f"  {n} spheres: step {q['step']:.0f} = pair pass {pair:.0f} ({q['touching']} touching of "
-                f"{q['pairs']} listed pairs: {1e3 * pair / q['touching']:.0f} ns per touching pair) "
-                f"+ walls, gather and closing kick {q['walls']:.0f} ({q['wall_contacts']} wall contacts) "
-                f"+ power samples {q['powers']:.0f} + half kick, drift and the rest {rest:.0f}"
+                f"  {n} spheres: step {q['step']:.2f} = pair pass {pair:.2f} ({q['touching']} touching of "
+                f"{q['pairs']} listed pairs: {1e3 * pair / max(1, q['touching']):.0f} ns per touching pair, "
+                f"{1e3 * pair / max(1, q['pairs']):.1f} per listed) "
+                f"+ walls, gather and closing kick {q['walls']:.2f} ({q['wall_contacts']} wall contacts) "
+                f"+ power samples {q['powers']:.2f} + list builds {build:.2f} ({q['build']:.0f} a build, "
+                f"{q['builds_per_step']:.2g} a step) + the rest {rest:.2f}",
+                flush=True,
             )
             print(
-                f"  all but the pair pass: {(q['step'] - pair) / n:.4f} us per particle-step "
-                f"(goal <= {GOAL_REST_US_PER_PARTICLE_STEP}); the pair pass and its power samples: "
-                f"{(pair + q['powers']) / n:.4f}"
+                f"  {n} spheres: all but the pair pass {(q['step'] - pair) / n:.4f} us per particle-step"
+                + (f" (goal <= {GOAL_REST_US_PER_PARTICLE_STEP})" if n == 7000 else "")
+                + f"; the pair pass and its power samples {(pair + q['powers']) / n:.4f}",
+                flush=True,
             )
     layers = {r["layer"] for runs_n in all_runs for r in runs_n.values() if r["layer"]}
     if layers:
         print(f"numba threading layer of the threaded runs: {', '.join(sorted(layers))}")
     by_n = {r["n"]: r for r in rows}
+    # the goals, side by side: (what, measured, goal, True if the goal is an upper bound)
+    goals = []
     if 7000 in by_n:
-        v = by_n[7000]["us_step"] / 7000
-        print(f"goal: 7,000 spheres, one thread: {v:.4f} us per particle-step (goal <= {GOAL_US_PER_PARTICLE_STEP})")
-        lig7 = by_n[7000]["liggghts"]
-        if lig7:
-            print(
-                f"      LIGGGHTS on the same bed: {lig7['us_step'] / 7000:.4f} us per particle-step, "
-                f"{lig7['us_step'] / by_n[7000]['us_step']:.2f}x the reference's time"
+        ref7 = by_n[7000]["us_step"]
+        goals.append(("7,000 spheres, one thread: us per particle-step", ref7 / 7000, GOAL_US_PER_PARTICLE_STEP, True))
+        q = by_n[7000]["lammps"].get("gran/hertz/history")
+        if q:
+            goals.append(
+                ("LAMMPS gran/hertz/history's time / the reference's", q["us_step"] / ref7, GOAL_LAMMPS_RATIO, False)
             )
-        for style, q in by_n[7000]["lammps"].items():
-            ratio = q["us_step"] / by_n[7000]["us_step"]
-            goal = f" (goal >= {GOAL_LAMMPS_RATIO})" if style == "gran/hertz/history" else ""
-            print(
-                f"      LAMMPS {style} on the same bed: {q['us_step'] / 7000:.4f} us per particle-step, "
-                f"{ratio:.2f}x the reference's time{goal}"
+        if 7000 in parts:
+            rest = (parts[7000]["step"] - parts[7000]["pair pass"]) / 7000
+            goals.append(("all but the pair pass: us per particle-step", rest, GOAL_REST_US_PER_PARTICLE_STEP, True))
+    for r in rows:
+        if 1 in r["wall"] and 2 in r["wall"]:
+            goals.append(
+                (
+                    f"{r['n']} spheres: two threads' speed-up (elapsed)",
+                    r["wall"][1] / r["wall"][2],
+                    GOAL_SPEEDUP_TWO_THREADS,
+                    False,
+                )
             )
-    if 1 in a.threads and 2 in a.threads:
-        for r in rows:
-            if r["n"] not in a.thread_sizes:
-                continue
-            s = r["wall"][1] / r["wall"][2]
-            print(f"goal: two threads at {r['n']}: {s:.2f}x one thread, elapsed (goal >= {GOAL_SPEEDUP_TWO_THREADS})")
+    if 70 in by_n and by_n[70]["liggghts"]:
+        goals.append(
+            (
+                "70 spheres: LIGGGHTS' time / the reference's (its deck, this bed)",
+                by_n[70]["liggghts"]["us_step"] / by_n[70]["us_step"],
+                GOAL_LIGGGHTS_RATIO_70,
+                False,
+            )
+        )
+    if goals:
+        print(
+            f"the goals (load average {os.getloadavg()[0]:.2f}; the thread speed-up is elapsed time, which the load shares):"
+        )
+        for what, value, goal, upper in goals:
+            met = value <= goal if upper else value >= goal
+            print(f"  {what:<66} {value:>8.4g}  goal {'<=' if upper else '>='} {goal:<5} {'met' if met else 'NOT met'}")
     if len(rows) >= 2:
         lo, hi = rows[0], rows[-1]
         k = math.log(hi["us_step"] / lo["us_step"]) / math.log(hi["n"] / lo["n"])
