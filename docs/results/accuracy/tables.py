@@ -1,7 +1,10 @@
 """Build docs/results/accuracy/ from the runs made this session (whatever has finished):
-the ensemble in ACC (results/runs/{study}/{case}/reference/seed*/metrics.json + benchmarks)
-and the deterministic runs in DET. Uses the package's own analysis (the same calls as
-workflow/scripts/accuracy_table.py and accuracy_deterministic.py)."""
+the ensemble in ACC (one or more working directories joined by commas, each with
+results/runs/{study}/{case}/{engine}/seed*/ + benchmarks) and the deterministic runs in DET.
+Uses the package's own analysis (the same calls as workflow/scripts/accuracy_table.py and
+accuracy_deterministic.py). SPLIT (optional, a seed number): the ensemble's seeds below it
+and from it on are two disjoint samples, each analysed alone; a recommendation is
+established where both give it the same verdict (replication.csv)."""
 
 import glob
 import sys
@@ -21,7 +24,9 @@ from damper_analysis.studies.aggregate import study_runs
 from damper_analysis.studies.figures.accuracy import accuracy_figure, deterministic_figure
 from damper_analysis.studies.tables import merge_tables
 
-ACC, DET, OUT, REPO = (Path(a) for a in sys.argv[1:5])
+ACCS = [Path(a) for a in sys.argv[1].split(",")]
+DET, OUT, REPO = (Path(a) for a in sys.argv[2:5])
+SPLIT = int(sys.argv[5]) if len(sys.argv) > 5 else None
 OUT.mkdir(parents=True, exist_ok=True)
 studies = merge_tables([str(REPO / "config/studies/accuracy.yaml")])
 settings_of = P.settings_of(studies)
@@ -41,7 +46,7 @@ for m in sorted(glob.glob(str(DET / "results/accuracy/deterministic/runs/*/*/*/*
     scene = DET / f"results/accuracy/deterministic/scenes/{ds}/{dc}/seed{seed}.yaml"
     if scene not in critical:
         critical[scene] = stable_derived(load_scene(scene)).critical_step
-    bench = DET / f"results/benchmarks/accuracy_bed_run/{ds}/{dc}/{engine}/{variant}/seed{seed}.tsv"
+    bench = DET / f"results/benchmarks/run_accuracy_bed/{ds}/{dc}/{engine}/{variant}/seed{seed}.tsv"
     if not bench.exists():
         continue  # still finishing
     cpu = float(pd.read_csv(bench, sep="\t").iloc[-1]["cpu_time"])
@@ -84,11 +89,16 @@ print("orders", orders)
 parts = []
 for study in studies:
     keys, dirs, scenes, cpu, wall = [], [], [], [], []
-    for m in sorted(glob.glob(str(ACC / f"results/runs/{study}/*/*/seed*/trace.json"))):
+    found = [
+        (ACC, m) for ACC in ACCS for m in sorted(glob.glob(str(ACC / f"results/runs/{study}/*/*/seed*/trace.json")))
+    ]
+    for ACC, m in found:
         d = Path(m).parent
         case, engine, seed = d.parts[-3], d.parts[-2], int(d.parts[-1][4:])
         if not (ACC / f"results/benchmarks/run_case/{study}/{case}/{engine}/seed{seed}.tsv").exists():
             continue  # still finishing
+        if (case, engine, seed) in keys:
+            continue  # the same run in two directories: the first one's
         bench = pd.read_csv(ACC / f"results/benchmarks/run_case/{study}/{case}/{engine}/seed{seed}.tsv", sep="\t").iloc[
             -1
         ]
@@ -127,6 +137,47 @@ with open(OUT / "recommended.yaml", "w") as f:
 with open(OUT / "summary.md", "w") as f:
     f.write(P.summary_markdown(recs, rec["all_engines"], labels, [m for m in P.HEADLINE if m in measures]))
 setting_table(runs_df, converged, reference="reference").to_csv(OUT / "table.csv", index=False)
+
+# replication: each seed sample alone ----------------------------------------------------
+if SPLIT is not None:
+    samples = {
+        f"seeds < {SPLIT}": runs_df[runs_df["seed"] < SPLIT],
+        f"seeds >= {SPLIT}": runs_df[runs_df["seed"] >= SPLIT],
+    }
+    rows = []
+    by_sample = {}
+    for name, sruns in samples.items():
+        sruns = sruns.groupby("engine").filter(lambda g: g["seed"].nunique() >= 3)
+        if len(sruns):
+            by_sample[name] = P.study_tables(sruns, converged, orders, targets, measures)[:2]
+    for r in recs.to_dict("records"):
+        if not isinstance(r["setting"], str):
+            continue
+        row = {k: r[k] for k in ("engine", "measure", "target", "setting", "resolved", "seconds")}
+        verdicts = []
+        for name, (st, sr) in by_sample.items():
+            st_ = st[(st["engine"] == r["engine"]) & (st["measure"] == r["measure"])]
+            hit = st_[(st_["study"] + "/" + st_["case"]) == r["setting"]]
+            v = "not run" if not len(hit) else str(hit.iloc[0][f"verdict_{r['target']:g}"])
+            if len(hit) and bool(hit.iloc[0]["converged"]):
+                v = "holds"  # the yardstick itself
+            own = sr[(sr["engine"] == r["engine"]) & (sr["measure"] == r["measure"]) & (sr["target"] == r["target"])]
+            row[f"verdict ({name})"] = v
+            row[f"interval ({name})"] = "-" if not len(hit) else str(hit.iloc[0]["interval"])
+            row[f"runs ({name})"] = 0 if not len(hit) else int(hit.iloc[0]["runs"])
+            row[f"recommended ({name})"] = (
+                str(own.iloc[0]["setting"]) + ("" if bool(own.iloc[0]["resolved"]) else " (not resolved)")
+                if len(own) and isinstance(own.iloc[0]["setting"], str)
+                else "none"
+            )
+            verdicts.append(v)
+        row["same verdict"] = len(verdicts) == len(samples) and len(set(verdicts)) == 1
+        row["established"] = row["same verdict"] and verdicts[0] == "holds" and bool(r["resolved"])
+        rows.append(row)
+    replication = pd.DataFrame(rows)
+    replication.to_csv(OUT / "replication.csv", index=False)
+    pd.set_option("display.width", 250)
+    print(replication.to_string())
 kw = dict(labels=labels, targets=targets, paper_case=paper, default_case=default)
 head = [m for m in measures if m in P.HEADLINE]
 accuracy_figure(settings, recs, OUT / "accuracy.png", measures=head, **kw)

@@ -43,7 +43,9 @@ def accuracy_figure(
     magnitude (a dash). The targets dotted, the noise floor (one run's seed spread) dashed,
     the Pareto front a step line, the cheapest setting that holds each target starred, the
     paper's dt ringed and the default boxed; the panel's title names the setting per target
-    and its cost."""
+    and its cost. Above the panels, one line per engine answers the tightest target: the
+    setting that holds it on each measure and its CPU per run (the figure is read at a
+    report's width, so the answer does not hide in the panels' small print)."""
     engines = list(dict.fromkeys(settings["engine"]))
     if not measures:  # the config judges none of this figure's measures: say so
         fig, ax = plt.subplots(figsize=(5.6, 2.0))
@@ -64,7 +66,7 @@ def accuracy_figure(
                 continue
             r = recs[(recs["engine"] == engine) & (recs["measure"] == m)]
             lines = _panel(ax, g, r, engine, labels, targets, paper_case, default_case)
-            ax.set_title(f"{engine}: {MEASURES.get(m, m)}\n" + "\n".join(lines), fontsize=8, loc="left")
+            ax.set_title(f"{engine}: {MEASURES.get(m, m)}\n" + "\n".join(lines), fontsize=9, loc="left")
             if i == len(engines) - 1:
                 ax.set_xlabel("CPU time per run (s)")
             if j == 0:
@@ -79,14 +81,49 @@ def accuracy_figure(
         plt.Line2D([], [], ls="-", color="0.4", label="Pareto front"),
         plt.Line2D([], [], color="0.25", ls=":", lw=1.0, label="targets"),
     ]
-    fig.legend(handles=handles, loc="lower center", ncol=4, fontsize=8, frameon=False)
+    fig.legend(handles=handles, loc="lower center", ncol=4, fontsize=9, frameon=False)
+    head = headline(recs, engines, measures, labels, min(targets))
     fig.suptitle(
-        "What accuracy costs: each setting's error against the converged one, from the pooled regression of all "
-        "its engine's runs",
-        fontsize=10,
+        "What accuracy costs: each setting's error against its engine's converged one (pooled regression of all "
+        "the engine's runs)\n" + "\n".join(head),
+        fontsize=10.5,
+        x=0.01,
+        y=1.0,
+        ha="left",
+        va="top",
+        linespacing=1.5,
     )
-    fig.tight_layout(rect=(0, 0.05, 1, 0.97))
+    fig.tight_layout(rect=(0, 0.06 / len(engines), 1, 1))  # tight_layout leaves the suptitle its room
     save(fig, out)
+
+
+def headline(
+    recs: pd.DataFrame, engines: Sequence[str], measures: Sequence[str], labels: Mapping[str, str], target: float
+) -> list[str]:
+    """Per engine one line: for each measure the cheapest setting that holds `target`
+    (resolved) and its CPU per run, or that none cheaper than the converged one does and
+    which is within it by estimate."""
+    lines: list[str] = []
+    if not len(recs) or "setting" not in recs:
+        return lines
+    for engine in engines:
+        cells = []
+        for m in measures:
+            r = recs[(recs["engine"] == engine) & (recs["measure"] == m) & (recs["target"] == target)]
+            name = MEASURES.get(m, m).split(" (")[0]
+            if not len(r) or not isinstance(r["setting"].iloc[0], str):
+                cells.append(f"{name}: none")
+                continue
+            x = r.iloc[0]
+            setting = _label_of(labels, *str(x["setting"]).split("/"))
+            if x.get("converged"):
+                cells.append(f"{name} -> only the converged {setting}, {x['seconds']:.2g} s/run")
+            elif x["resolved"]:
+                cells.append(f"{name} -> {setting}, {x['seconds']:.2g} s/run")
+            else:
+                cells.append(f"{name} -> {setting}, {x['seconds']:.2g} s/run, NOT resolved")
+        lines.append(f"holds {target:.0%} on {engine}:  " + "   |   ".join(cells))
+    return lines
 
 
 def _panel(
@@ -120,7 +157,7 @@ def _panel(
             (x[i], bound[i]),
             xytext=(4, -10 if below else 3),
             textcoords="offset points",
-            fontsize=6.5,
+            fontsize=7.5,
             color="0.15",
             zorder=4,
         )
@@ -149,6 +186,7 @@ def _panel(
                 mew=1.3,
             )
     lines = []
+    starred: dict[tuple[float, float], list[str]] = {}
     for r in recs.sort_values("target").to_dict("records"):
         if not isinstance(r["setting"], str):
             lines.append(f"holds {r['target']:.0%}: none")
@@ -170,13 +208,27 @@ def _panel(
                 mfc="gold" if r["resolved"] else "none",
                 zorder=5,
             )
+            starred.setdefault(
+                (float(sel["seconds"].iloc[0]), float(max(FLOOR, 100 * sel["bound"].iloc[0]))), []
+            ).append(f"{r['target']:.0%}")
         mark = "resolved" if r["resolved"] else "NOT resolved (estimate within)"
         lines.append(f"holds {r['target']:.0%}: {name}, {r['seconds']:.3g} s/run, {mark}")
+    for (sx, sy), held in starred.items():  # the stars say which targets they hold
+        ax.annotate(
+            " ".join(sorted(held, key=lambda v: float(v[:-1]))),
+            (sx, sy),
+            xytext=(-7, 6),
+            textcoords="offset points",
+            ha="right",
+            fontsize=8,
+            fontweight="bold",
+            zorder=6,
+        )
     ax.set_xscale("log")
     ax.set_yscale("log")
     low = min(float(np.nanmin(est)), 100 * min(targets), floor * 100 if math.isfinite(floor) else math.inf)
     ax.set_ylim(max(FLOOR, low / 3), max(100 * max(targets) * 4, float(np.nanmax(bound)) * 2))
-    ax.xaxis.set_major_locator(matplotlib.ticker.LogLocator(subs=(1.0, 2.0, 5.0)))
+    ax.xaxis.set_major_locator(matplotlib.ticker.LogLocator(subs=(1.0, 2.0, 3.0, 5.0)))
     ax.xaxis.set_major_formatter(matplotlib.ticker.FuncFormatter(lambda v, _: f"{v:g}"))
     ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
     ax.yaxis.set_major_formatter(matplotlib.ticker.FuncFormatter(lambda v, _: f"{v:g}"))
