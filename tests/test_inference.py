@@ -165,6 +165,16 @@ def test_likelihood_is_the_normal_density():
     np.testing.assert_allclose(inf.log_likelihood(x, [emu], obs), expected, rtol=1e-12)
 
 
+def test_main_effects_of_a_linear_target():
+    """A target y = 2 u0 that ignores u1: its main effect over u0's bounds is 2 (the
+    emulator of 12 points interpolates a plane to ~1 %: 5 % allowed), over u1's none."""
+    space = inf.Space((inf.Unknown("a", 0.0, 1.0), inf.Unknown("b", 0.0, 1.0)))
+    u = inf.latin_design(2, 12, seed=1)
+    emu = inf.Emulator("t", [0, 1], u, 2 * u[:, 0], np.full(12, 1e-4))
+    rows = {r["unknown"]: r["main_effect"] for r in inf.main_effects(space, [emu], np.random.default_rng(0))}
+    assert rows["a"] == pytest.approx(2.0, rel=0.05) and rows["b"] < 0.1
+
+
 def test_seed_covariance():
     """Pooled within points: two points of 2 and 3 seeds, the sum of squares over (1 + 2)
     df; two targets of one run covary, of two runs are zero."""

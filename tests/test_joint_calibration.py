@@ -42,7 +42,14 @@ def test_restart_repeats_no_round(tmp_path):
     p2.mcmc = {**p2.mcmc, "seed": 7}
     calibrate_jointly(p2, tmp_path, log=lambda m: None)
     assert (tmp_path / "points.csv").read_text() == first
-    for f in ("points.csv", "posterior_measured.csv", "summary_measured.csv", "predictive_measured.csv"):
+    for f in (
+        "points.csv",
+        "posterior_measured.csv",
+        "summary_measured.csv",
+        "predictive_measured.csv",
+        "sensitivity.csv",
+        "calibration.html",
+    ):
         assert (tmp_path / f).is_file()
 
 
@@ -195,3 +202,40 @@ def test_cli_recovers_a_synthetic_rigs_damper(tmp_path):
     predicted = [r for r in report["predictive"] if r["role"] == "predicted"]
     assert len(predicted) == 2 and all(r["inside"] for r in predicted), predicted
     assert (tmp_path / "out" / "corner_measured.png").is_file()
+
+
+class _Constant:
+    """An emulator stand-in whose seed mean is one number, known exactly."""
+
+    def __init__(self, name: str, value: float):
+        self.name, self.dims, self.value = name, [0], value
+
+    def predict(self, u: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        n = np.atleast_2d(u).shape[0]
+        return np.full(n, self.value), np.zeros(n)
+
+
+def test_trends_read_per_posterior_draw():
+    """A study's trend is the observed order of its cases: seed means in that order give a
+    share 1, in the reverse order 0; with one run's spread (sd 1 in log, 5x the cases'
+    differences) three cases fall in any order nearly alike, 1/6 each (more for the right
+    one: n = 4000 draws, sd of a share 0.006)."""
+    from types import SimpleNamespace
+
+    from damper_analysis.studies.joint_calibration import trend_rows
+
+    cases = [SimpleNamespace(name=f"number/{c}", study="number") for c in ("n30", "n70", "n100")]
+    problem = SimpleNamespace(simulator=SimpleNamespace(cases=cases), mcmc={"seed": 0})
+    targets = [f"{c.name}:fit@0.05" for c in cases]
+    y = np.log([0.9, 0.7, 0.5])
+    col = Column("simulated", y, np.zeros(3), np.ones(3, bool))
+    post = SimpleNamespace(unit=np.zeros((4000, 1)))
+    same = [_Constant(t, v) for t, v in zip(targets, np.log([0.95, 0.65, 0.45]))]
+    reverse = [_Constant(t, v) for t, v in zip(targets, np.log([0.45, 0.65, 0.95]))]
+    rows = trend_rows(problem, targets, col, post, same, np.zeros((3, 3)))  # type: ignore[arg-type]
+    assert rows[0]["observed_order"] == "n100 < n70 < n30"
+    assert rows[0]["share_seed_mean"] == 1.0 and rows[-1]["study"] == "all" and rows[-1]["share_one_run"] == 1.0
+    rows = trend_rows(problem, targets, col, post, reverse, np.zeros((3, 3)))  # type: ignore[arg-type]
+    assert rows[0]["share_seed_mean"] == 0.0
+    rows = trend_rows(problem, targets, col, post, same, np.eye(3))  # type: ignore[arg-type]
+    assert rows[0]["share_seed_mean"] == 1.0 and 1 / 6 - 0.02 < rows[0]["share_one_run"] < 0.35

@@ -10,15 +10,17 @@ assumptions:
   numerics: the hypothesis study's setting (config/studies/hypotheses.yaml), E x 0.1 and 0.5 of the softened critical step, whose decay-time error on the reference, +2.4 % (95 % paired t-CI [-27.7, +32.5], n = 3; config/studies/hypotheses.yaml), is not resolved from the seed spread
   measure: the two-regime fit's time to 5 % (as the hypothesis study), which exists for a run cut before its tail reaches 5 %, so every trial runs only 1.6 x the case's paper time
   reading_error: Table 2 prints 0.1 s steps; a printed value is the true one rounded, uniform within +-0.05 s, sd 0.029 s
+  gamma_s: the paper's eq. 4 law at gamma_s = 60 N s m^-3/2 for every contact, whose slip decay rate on a 4 mm steel sphere resting on the floor is about the box's omega (config/studies/hypotheses.yaml); not calibrated, to keep the runs within the budget
   restitution and friction: one value for every contact (pp and pw), as the base scene assumes; bounds from the literature ranges the base scene cites
 overrides:
   stiffness_scale: 0.1
   numerics.timestep_fraction: 0.5
 # The model choices, each calibrated on its own runs: today's Hertz-Mindlin law and the
-# paper's eq. 2 tangential law (Coulomb sliding, no spring; issue 26).
+# paper's eq. 4 tangential law (viscous friction capped by Coulomb, no spring; its gamma_s
+# at the middle of the hypothesis study's scan, config/studies/hypotheses.yaml paper_law_g60).
 models:
   mindlin: {}
-  coulomb: {contact.tangential: coulomb}
+  paper_law: {contact.tangential: viscous_coulomb, contact.tangential_damping: {particle_particle: 60.0, particle_wall: 60.0}}
 parameters:
   - key: container.damper
     per: study
@@ -46,8 +48,8 @@ targets:
 method:
   engine: reference
   seeds: [1, 2]
-  design: {points: 7, seed: 0}
-  refinement: {rounds: 0, points: 3}
+  design: {points: 10, seed: 0}
+  refinement: {rounds: 0, points: 2}
   mcmc: {walkers: 32, steps: 4000, burn: 1000, thin: 10, seed: 0}
   level: 0.9
   budget_runs: 400

@@ -46,7 +46,27 @@ rule jcal_calibrate:
         runs=jcal_traces,
     output:
         record=f"{JCAL_ROOT}/{{model}}/calibration.yaml",
-        predictive=f"{JCAL_ROOT}/{{model}}/predictive.png",
+        html=report(
+            f"{JCAL_ROOT}/{{model}}/calibration.html",
+            caption="../report/joint_calibration.rst",
+            category="11. Joint calibration",
+            subcategory="{model}",
+            labels={"model": "{model}", "figure": "tables"},
+        ),
+        predictive=report(
+            f"{JCAL_ROOT}/{{model}}/predictive.png",
+            caption="../report/joint_calibration.rst",
+            category="11. Joint calibration",
+            subcategory="{model}",
+            labels={"model": "{model}", "figure": "predictive intervals"},
+        ),
+        corners=report(
+            [f"{JCAL_ROOT}/{{model}}/corner_{c}.png" for c in JCAL_COLUMNS],
+            caption="../report/joint_calibration.rst",
+            category="11. Joint calibration",
+            subcategory="{model}",
+            labels={"model": "{model}", "figure": "posterior"},
+        ),
     log:
         f"{JCAL_ROOT}/{{model}}/logs/calibrate.log",
     wildcard_constraints:

@@ -10,6 +10,7 @@ if JCAL:
 
 JCAL_STUDY = jcal_lib.load_study(locate(JCAL["file"])) if JCAL else None  # studies/protocol.py
 JCAL_NAME = JCAL_STUDY.spec.name if JCAL_STUDY else "none"
+JCAL_COLUMNS = JCAL_STUDY.columns if JCAL_STUDY else []  # the observed columns, one posterior each
 JCAL_ROOT = f"results/joint_calibration/{JCAL_NAME}"
 JCAL_PLAN = (
     {

@@ -458,6 +458,36 @@ def refinement_points(
     return np.array(chosen).reshape(-1, cand.shape[1])
 
 
+def main_effects(space: Space, emulators: Sequence[Emulator], rng: np.random.Generator, n: int = 256) -> list[dict]:
+    """What the targets feel of each unknown, read off the emulators (no runs): per target
+    and unknown it depends on, the range over the unknown's bounds of the emulator's mean
+    averaged over the other unknowns' prior (the main effect E[y | x_i], Saltelli et al.
+    2008, "Global sensitivity analysis: the primer", ch. 1), in the target's scale, on a
+    grid of 9 values from `n` prior draws."""
+    base = space.prior_draws(n, rng)
+    rows = []
+    for emu in emulators:
+        for d in emu.dims:
+            curve = []
+            for g in np.linspace(0.0, 1.0, 9):
+                u = base.copy()
+                u[:, d] = g
+                curve.append(float(np.mean(emu.predict(u)[0])))
+            rows.append({"target": emu.name, "unknown": space.names[d], "main_effect": max(curve) - min(curve)})
+    return rows
+
+
+def mean_draws(posterior: Posterior, emulators: Sequence[Emulator], rng: np.random.Generator) -> np.ndarray:
+    """Draws (posterior draws x targets) of every target's seed mean at the posterior's
+    draws: m(theta) + N(0, v_GP(theta)), jointly across targets (one theta a row), so an
+    order between targets (a study's trend) can be read per draw."""
+    out = np.empty((posterior.unit.shape[0], len(emulators)))
+    for j, emu in enumerate(emulators):
+        m, v = emu.predict(posterior.unit)
+        out[:, j] = m + rng.standard_normal(m.shape) * np.sqrt(v)
+    return out
+
+
 # --- predictions ----------------------------------------------------------------------------
 
 

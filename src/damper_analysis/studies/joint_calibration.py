@@ -119,6 +119,14 @@ def applied_unknowns(spec: CalibrationSpec, cases: list[Case]) -> tuple[list[inf
     return unknowns, applied
 
 
+def observed_columns(spec: CalibrationSpec) -> list[str]:
+    """The observed columns a spec calibrates, each on its own: the table's columns, or one
+    `measured` column of the traces."""
+    if spec.targets.table is not None:
+        return list(spec.targets.table.columns)
+    return ["measured"] if spec.targets.traces else []
+
+
 def problem_from_spec(
     spec: CalibrationSpec, spec_path: str | Path, model: str, workdir: Path, log: Callable[[str], object] = print
 ) -> Problem:
@@ -134,11 +142,7 @@ def problem_from_spec(
     columns_var: dict[str, list[float]] = {}
     fitted: list[bool] = []
     labels: dict[str, str] = {}
-    col_names: list[str] = []
-    if spec.targets.table is not None:
-        col_names = list(spec.targets.table.columns)
-    if spec.targets.traces:
-        col_names = col_names or ["measured"]
+    col_names = observed_columns(spec)
     for col in col_names:
         columns_y[col], columns_var[col] = [], []
     if spec.targets.table is not None:
@@ -214,6 +218,10 @@ class JointCalibrationStudy(StudyProtocol):
 
     def problem(self, model: str, root: str | Path, log: Callable[[str], object] = print) -> Problem:
         return problem_from_spec(self.spec, self.path, model, Path(root) / model, log)
+
+    @property
+    def columns(self) -> list[str]:
+        return observed_columns(self.spec)
 
     def planned_runs(self, engines: Iterable[str]) -> list[Run]:
         """The runs of every model's first round (`first_round`: known before any result),
@@ -326,6 +334,7 @@ class ColumnResult:
     predictive: list[dict]
     loo: list[dict]
     summary: list[dict]
+    trends: list[dict] = field(default_factory=list)
 
 
 @dataclass
@@ -339,6 +348,7 @@ class Result:
     emulators: list[inf.Emulator]
     seed_cov: np.ndarray
     columns: list[ColumnResult]
+    sensitivity: list[dict] = field(default_factory=list)
 
 
 def interval_columns(iv: Interval) -> dict:
@@ -355,6 +365,57 @@ def interval_columns(iv: Interval) -> dict:
 
 def _observed(col: Column, cov: np.ndarray, targets: list[str]) -> inf.Observed:
     return inf.Observed(targets, col.y, cov, col.obs_var)
+
+
+def trend_rows(
+    problem: Problem, targets: list[str], col: Column, post: inf.Posterior, emus: list[inf.Emulator], cov: np.ndarray
+) -> list[dict]:
+    """Does the posterior reproduce each study's order of its observed values (Table 2's
+    trends)? Per study of two or more observed cases (one target each; the first feature of
+    a case), the share of posterior draws whose seed means (`inf.mean_draws`) follow the
+    observed order, and whose one run per case (the seed covariance added: what one packing
+    per case, as the paper ran, gives) does; then every study at once."""
+    study_of = {c.name: c.study for c in getattr(problem.simulator, "cases", [])}
+    groups: dict[str, list[int]] = {}
+    seen: set[str] = set()
+    for j, t in enumerate(targets):
+        case = t.split(":")[0]
+        st = study_of.get(case)
+        if st is not None and case not in seen and math.isfinite(col.y[j]):
+            seen.add(case)
+            groups.setdefault(st, []).append(j)
+    groups = {k: v for k, v in groups.items() if len(v) >= 2}
+    if not groups:
+        return []
+    rng = np.random.default_rng(problem.mcmc["seed"] + 7)
+    means = inf.mean_draws(post, emus, rng)
+    one_run = means + rng.multivariate_normal(np.zeros(len(targets)), np.nan_to_num(cov), size=len(means))
+    rows, all_mean, all_run = [], np.ones(len(means), bool), np.ones(len(means), bool)
+    for st, idx in groups.items():
+        order = [idx[i] for i in np.argsort(col.y[idx])]  # fastest first
+        ok_mean = np.all(np.diff(means[:, order], axis=1) > 0, axis=1)
+        ok_run = np.all(np.diff(one_run[:, order], axis=1) > 0, axis=1)
+        all_mean &= ok_mean
+        all_run &= ok_run
+        rows.append(
+            {
+                "study": st,
+                "observed_order": " < ".join(targets[j].split(":")[0].split("/")[-1] for j in order),
+                "share_seed_mean": float(np.mean(ok_mean)),
+                "share_one_run": float(np.mean(ok_run)),
+                "n_draws": len(means),
+            }
+        )
+    rows.append(
+        {
+            "study": "all",
+            "observed_order": "every study's at once",
+            "share_seed_mean": float(np.mean(all_mean)),
+            "share_one_run": float(np.mean(all_run)),
+            "n_draws": len(means),
+        }
+    )
+    return rows
 
 
 def first_round(problem: Problem) -> tuple[str, np.ndarray]:
@@ -513,8 +574,14 @@ def calibrate_jointly(problem: Problem, workdir: str | Path, log: Callable[[str]
             )
         for name, v in held.items():
             summary.append({"unknown": name, "median": v, "interval": "held (screened out)"})
-        results.append(ColumnResult(col.name, post, preds, loo, summary))
-    result = Result(problem, rounds, targets, sub.names, held, screening, emus, cov, results)
+        trends = trend_rows(problem, targets, col, post, emus, cov)
+        results.append(ColumnResult(col.name, post, preds, loo, summary, trends))
+    sensitivity = inf.main_effects(sub, emus, np.random.default_rng(mc["seed"] + 3))
+    for row in sensitivity:
+        j = targets.index(row["target"])
+        row["seed_sd_log"] = math.sqrt(cov[j, j])
+        row["ratio_to_seed_sd"] = row["main_effect"] / row["seed_sd_log"]
+    result = Result(problem, rounds, targets, sub.names, held, screening, emus, cov, results, sensitivity)
     write_result(result, workdir)
     return result
 
@@ -559,7 +626,9 @@ def write_result(result: Result, workdir: Path) -> None:
             for j, e in enumerate(result.emulators)
         ],
     )
+    _write_csv(workdir / "sensitivity.csv", result.sensitivity)
     for c in result.columns:
+        _write_csv(workdir / f"trends_{c.column}.csv", c.trends)
         _write_csv(
             workdir / f"posterior_{c.column}.csv",
             [dict(zip(c.posterior.names, map(float, row))) for row in c.posterior.draws],
@@ -598,6 +667,140 @@ def write_result(result: Result, workdir: Path) -> None:
         },
     }
     (workdir / "calibration.yaml").write_text(yaml.safe_dump(_plain(record), sort_keys=False))
+    (workdir / "calibration.html").write_text(result_html(result, record, f"Joint calibration, model {workdir.name}"))
+
+
+def result_html(result: Result, record: dict, title: str) -> str:
+    """The calibration as one small HTML page (the report's section): per observed column
+    the posterior (credible intervals, their share of the bounds), each target's posterior
+    predictive and leave-one-out intervals against its observed value, the trends; then what
+    the targets feel of each unknown (the emulators' main effects against one run's seed
+    spread), the runs and CPU time. Every name from the file is escaped."""
+    import html
+
+    esc = html.escape
+    pct = f"{100 * result.problem.level:g} %"
+
+    def num(v: object, fmt: str = ".3g") -> str:
+        return format(v, fmt) if isinstance(v, (int, float)) and math.isfinite(v) else "-"
+
+    def table(head: list[str], rows: list[list[str]]) -> str:
+        out = "<table><tr>" + "".join(f"<th>{esc(h)}</th>" for h in head) + "</tr>"
+        return out + "".join("<tr>" + "".join(f"<td>{c}</td>" for c in r) + "</tr>" for r in rows) + "</table>"
+
+    cpu_h = record["cpu_seconds_total"] / 3600
+    lines = [
+        "<html><head><meta charset='utf-8'><style>body{font-family:sans-serif;font-size:13px;max-width:1100px}"
+        "td,th{padding:2px 8px;border-bottom:1px solid #ccc;text-align:left}table{border-collapse:collapse;margin-bottom:12px}h4{margin:10px 0 4px}"
+        ".no{color:#b00;font-weight:bold}</style></head><body>",
+        f"<h2>{esc(title)}</h2>",
+        f"<p>Unknowns: {esc(', '.join(result.problem.space.names))}; held (screened out): "
+        f"{esc(', '.join(f'{k} = {v:g}' for k, v in result.held.items()) or 'none')}. Design: "
+        f"{esc(', '.join(f'{k} {v}' for k, v in record['points'].items()))} points x {len(result.problem.seeds)} "
+        f"packing seeds; {record['runs']} runs, {record['cpu_seconds_total']:.0f} CPU-s of runs ({cpu_h:.2f} CPU-h) "
+        "over every restart. Intervals: central "
+        f"{pct} of the posterior (credible) or posterior predictive draws; n = draws.</p>",
+    ]
+    loo_of = {c.column: {r["target"]: r for r in c.loo} for c in result.columns}
+    for c in result.columns:
+        info = record["columns"][c.column]
+        conv = "converged" if info["converged"] else "NOT converged"
+        lines.append(f"<h3>Column {esc(c.column)}</h3>")
+        lines.append(
+            f"<p>Posterior: {info['draws']} draws, {info['walkers']} walkers x {info['steps']} steps, acceptance "
+            f"{info['acceptance']:.2f}, {conv} (emcee: steps &gt;= 50 x the autocorrelation time). Leave-one-out: "
+            f"{info['loo_inside']} of {info['loo_targets']} targets inside their {pct} predictive interval.</p>"
+        )
+        lines.append("<h4>Posterior</h4>")
+        rows = []
+        for r in c.summary:
+            if "low" not in r:
+                rows.append([esc(str(r["unknown"])), "-", num(r["median"]), esc(str(r["interval"])), "-"])
+                continue
+            rows.append(
+                [
+                    esc(str(r["unknown"])),
+                    f"[{num(r['low_bound'])}, {num(r['high_bound'])}]",
+                    num(r["median"]),
+                    f"[{num(r['low'])}, {num(r['high'])}]",
+                    num(r["width_share"], ".2f"),
+                ]
+            )
+        lines.append(
+            table(
+                ["unknown", "bounds", "median", f"{pct} credible interval", "width / bounds (~0.9: not learned)"], rows
+            )
+        )
+        lines.append(
+            f"<h4>Predictions</h4><p>Each target's {pct} posterior predictive interval (what one more run, or one "
+            "more reading, would give: the posterior, the emulator's own variance, one run's seed spread, the "
+            "reading error) with every target fitted, and with the target left out (leave-one-out).</p>"
+        )
+        rows = []
+        for r in c.predictive:
+            loo = loo_of[c.column].get(r["target"], {})
+            inside = {True: "yes", False: "<span class='no'>no</span>", None: "-"}
+            rows.append(
+                [
+                    esc(r["target"]),
+                    esc(r["role"]),
+                    num(r["observed"]),
+                    num(r["median"]),
+                    f"[{num(r['low'])}, {num(r['high'])}]",
+                    inside[r["inside"]],
+                    f"[{num(loo['low'])}, {num(loo['high'])}]" if loo else "-",
+                    inside[loo.get("inside")] if loo else "-",
+                ]
+            )
+        lines.append(
+            table(
+                [
+                    "target",
+                    "role",
+                    "observed",
+                    "predictive median",
+                    f"{pct} predictive interval",
+                    "inside",
+                    f"leave-one-out {pct} interval",
+                    "inside",
+                ],
+                rows,
+            )
+        )
+        if c.trends:
+            rows = [
+                [
+                    esc(r["study"]),
+                    esc(r["observed_order"]),
+                    num(r["share_seed_mean"], ".2f"),
+                    num(r["share_one_run"], ".2f"),
+                ]
+                for r in c.trends
+            ]
+            lines.append(
+                "<h4>Trends</h4><p>The share of posterior draws (n = "
+                f"{c.trends[0]['n_draws']}) whose seed means, and whose one run per case, follow the observed order.</p>"
+            )
+            lines.append(table(["study", "observed order", "share (seed means)", "share (one run per case)"], rows))
+    if result.sensitivity:
+        lines.append(
+            "<h3>What the targets feel</h3><p>Main effect of each unknown on each target (the range of the "
+            "emulator's mean over the unknown's bounds, the others averaged over the prior; log scale) over one "
+            "run's seed spread (sd of the log): below ~1 a target cannot tell the unknown from packing noise.</p>"
+        )
+        rows = [
+            [
+                esc(r["target"]),
+                esc(r["unknown"]),
+                num(r["main_effect"]),
+                num(r["seed_sd_log"]),
+                num(r["ratio_to_seed_sd"], ".2f"),
+            ]
+            for r in result.sensitivity
+        ]
+        lines.append(table(["target", "unknown", "main effect (log)", "seed sd (log)", "ratio"], rows))
+    lines.append("</body></html>")
+    return "\n".join(lines) + "\n"
 
 
 def _plain(x: object) -> object:

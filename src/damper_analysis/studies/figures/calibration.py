@@ -78,7 +78,9 @@ def predictive_figure(panels: dict[str, list[dict]], path: str | Path, *, unit: 
                 ax.plot([r["loo_low"], r["loo_high"]], [y - 0.12] * 2, color="C1", lw=3, solid_capstyle="butt")
             if r.get("observed") is not None and math.isfinite(r["observed"]):
                 ax.plot(r["observed"], y, "kx", ms=7, mew=2)
-        ax.set_yticks(ys, [r["target"] for r in rows], fontsize=8)
+        ax.set_yticks(
+            ys, [r["target"] + (" (predicted)" if r.get("role") == "predicted" else "") for r in rows], fontsize=8
+        )
         ax.set_xlabel(f"value ({unit})")
         ax.set_title(name, fontsize=10)
         ax.grid(axis="x", alpha=0.3)
