@@ -5,7 +5,8 @@
 # Extra arguments go to pytest, e.g. `bash scripts/test.sh tests/test_scene.py -k timestep`.
 # pytest runs on every core (pytest-xdist, `-n auto`; `-n 0` after the script runs serially);
 # `--dist loadgroup` keeps the tests that share a fixture on one worker (tests/conftest.py).
-# The 25 slowest tests are listed at the end (--durations).
+# The 25 slowest tests are listed at the end (--durations), by wall time and by CPU (the
+# CPU each test and the children it waited for burnt, and each worker's total: tests/conftest.py).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install.sh

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import inspect
 import os
+import resource
 import shutil
 import subprocess
 import sys
@@ -101,6 +102,94 @@ def pytest_collection_modifyitems(config, items):
         names = uses[item.nodeid]
         if names and not any(m.name == "xdist_group" for m in item.iter_markers()):
             item.add_marker(pytest.mark.xdist_group(find(names[0])))
+    if os.environ.get("PYTEST_XDIST_WORKER"):
+        items[:] = longest_first(items)
+
+
+def _cost_class(item) -> int:
+    """0 for a `slow` test, 1 for another engine test, 2 for the rest."""
+    marks = {m.name for m in item.iter_markers()}
+    return 0 if "slow" in marks else 1 if "engine" in marks else 2
+
+
+def longest_first(items: list) -> list:
+    """The tests in the order xdist should hand them out: the slow ones, then the other
+    engine tests, then the rest (a stable sort; a group's tests keep their order and share
+    the class of its dearest). xdist gives a worker its next test when it is nearly done,
+    so the many short tests at the end fill the gaps and the two workers end together,
+    instead of one finishing on a 30 s engine test collected last (tests/test_yade.py).
+    (xdist's loadgroup puts the groups, largest first, before the single tests.) Only on
+    xdist's workers: a serial run keeps the collection order."""
+    group_class: dict[str, int] = {}
+    for item in items:
+        for mark in item.iter_markers("xdist_group"):
+            name = mark.kwargs.get("name", mark.args[0] if mark.args else "")
+            group_class[name] = min(group_class.get(name, 2), _cost_class(item))
+
+    def key(item) -> int:
+        for mark in item.iter_markers("xdist_group"):
+            return group_class[mark.kwargs.get("name", mark.args[0] if mark.args else "")]
+        return _cost_class(item)
+
+    return sorted(items, key=key)
+
+
+# --- CPU per test (printed with --durations) ----------------------------------------------------
+# Wall time on a shared, loaded machine says little; the CPU a test burns (its process and
+# every child it waited for: the engines, Snakemake and its jobs) is what the two workers
+# share. Each phase's CPU rides on its report to xdist's controller, which prints the
+# dearest tests and each worker's total beside --durations' wall times.
+
+
+def _cpu_seconds() -> float:
+    own, children = resource.getrusage(resource.RUSAGE_SELF), resource.getrusage(resource.RUSAGE_CHILDREN)
+    return own.ru_utime + own.ru_stime + children.ru_utime + children.ru_stime
+
+
+@pytest.hookimpl(hookwrapper=True)
+def pytest_runtest_protocol(item, nextitem):
+    item.stash[_CPU_MARK] = _cpu_seconds()
+    yield
+
+
+@pytest.hookimpl(hookwrapper=True)
+def pytest_runtest_makereport(item, call):
+    outcome = yield
+    now = _cpu_seconds()
+    outcome.get_result().user_properties.append(("cpu_seconds", now - item.stash.get(_CPU_MARK, now)))
+    item.stash[_CPU_MARK] = now
+
+
+_CPU_MARK = pytest.StashKey[float]()
+_CPU: dict[str, list] = {}  # nodeid -> [cpu s, wall s, worker]
+
+
+def pytest_runtest_logreport(report):
+    cpu = dict(report.user_properties).get("cpu_seconds")
+    if cpu is None:
+        return
+    entry = _CPU.setdefault(report.nodeid, [0.0, 0.0, getattr(report, "node", None)])
+    entry[0] += cpu
+    entry[1] += report.duration
+
+
+def pytest_terminal_summary(terminalreporter, exitstatus, config):
+    n = config.option.durations
+    if n is None or not _CPU:
+        return
+    tr = terminalreporter
+    tr.write_sep("=", f"slowest {n} by CPU (s: cpu, wall; with the children each waited for)")
+    for nodeid, (cpu, wall, _) in sorted(_CPU.items(), key=lambda kv: -kv[1][0])[: n or None]:
+        tr.write_line(f"{cpu:8.1f} {wall:8.1f}  {nodeid}")
+    workers: dict[str, list[float]] = {}
+    for cpu, wall, node in _CPU.values():
+        name = getattr(getattr(node, "gateway", None), "id", "main")
+        totals = workers.setdefault(name, [0.0, 0.0, 0])
+        totals[0] += cpu
+        totals[1] += wall
+        totals[2] += 1
+    for name, (cpu, wall, count) in sorted(workers.items()):
+        tr.write_line(f"worker {name}: {count} tests, {cpu:.0f} CPU s, {wall:.0f} s of test time")
 
 
 def drawn_png(path: Path) -> bool:
