@@ -19,6 +19,7 @@ sets:
   cn09:
     title: Constant damping c_n (steel 4 mm at e = 0.9)
     damping_anchor: {material: steel_45Mn2, diameter: 0.004, restitution: 0.9}
+    studies: [material]   # its one test is on the material study: the number runs fed nothing
     hypothesis: resin damps faster than steel under one damping constant
     supports: resin resolved faster than steel
     refutes: resin resolved slower than steel
