@@ -27,6 +27,13 @@ default test run (it runs each engine's tests once per mutation: about an hour o
     .venv/bin/python tests/mutation/run_mutations.py --check    # patterns only (seconds)
     .venv/bin/python tests/mutation/run_mutations.py --only ref_wall_stiffness_x2 lig_box_force_sign
     .venv/bin/python tests/mutation/run_mutations.py --layer analysis   # the analysis mutations only
+    .venv/bin/python tests/mutation/run_mutations.py --first-failure --without tests/test_agreement.py
+
+On a CPU budget: `--first-failure` stops each mutated selection at its first failing test
+(pytest -x: the table then names that test, not every one the selection would fail; the
+baseline still runs every selection whole), and `--without PATH` leaves out the selections
+that name PATH (tests/test_agreement.py, the dearest: ~2 CPU min a run); a mutation left
+with no selection is an error.
 """
 
 from __future__ import annotations
@@ -40,7 +47,7 @@ import sys
 import tempfile
 import time
 import xml.etree.ElementTree as ET
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -53,6 +60,7 @@ LIGGGHTS = ["tests/test_liggghts.py", "-m", "engine"]
 YADE = ["tests/test_yade.py", "-m", "engine"]
 YADE_UNIT = ["tests/test_yade.py", "-m", "not engine"]
 AGREEMENT = ["tests/test_agreement.py"]
+AGREEMENT_TAIL = ["tests/test_agreement_tail.py"]  # past the knee; reference and LIGGGHTS
 # the analysis layer: synthetic traces and hand-made tables, no engine (seconds)
 ANALYSIS = ["tests/test_analysis.py"]
 METRICS = ["tests/test_metrics.py", "tests/test_envelope.py"]
@@ -90,6 +98,7 @@ MUTATIONS = [
         ],
         REFERENCE,
         AGREEMENT,
+        AGREEMENT_TAIL,
     ),
     m(
         "ref_wall_stiffness_x2",
@@ -128,6 +137,7 @@ MUTATIONS = [
         ],
         REFERENCE,
         AGREEMENT,
+        AGREEMENT_TAIL,
     ),
     m(
         "ref_restitution_mapping_clipped",
@@ -141,6 +151,7 @@ MUTATIONS = [
         ],
         ["tests/test_accuracy.py", "-k", "restitution"],
         AGREEMENT,
+        AGREEMENT_TAIL,
     ),
     # ---- LIGGGHTS ---------------------------------------------------------------------------
     m(
@@ -155,6 +166,7 @@ MUTATIONS = [
         ],
         LIGGGHTS,
         AGREEMENT,
+        AGREEMENT_TAIL,
     ),
     m(
         "lig_wall_youngs_x2",
@@ -168,6 +180,7 @@ MUTATIONS = [
         ],
         LIGGGHTS,
         AGREEMENT,
+        AGREEMENT_TAIL,
     ),
     m(
         "lig_restitution_mapping_clipped",
@@ -181,6 +194,7 @@ MUTATIONS = [
         ],
         LIGGGHTS,
         AGREEMENT,
+        AGREEMENT_TAIL,
     ),
     m(
         "lig_dropped_damper_tally",
@@ -194,6 +208,7 @@ MUTATIONS = [
         ],
         LIGGGHTS,
         AGREEMENT,
+        AGREEMENT_TAIL,
     ),
     # ---- YADE -------------------------------------------------------------------------------
     m(
@@ -526,14 +541,16 @@ class PytestDidNotRun(RuntimeError):
     """pytest did not start, collect or report: an error of the check, never a catch."""
 
 
-def run_tests(copy: Path, selection: tuple[str, ...], tag: str) -> tuple[list[str], list[str], int, float]:
+def run_tests(
+    copy: Path, selection: tuple[str, ...], tag: str, first_failure: bool = False
+) -> tuple[list[str], list[str], int, float]:
     """(failed, skipped, passed count, seconds) of one pytest run in the copy; raises
     PytestDidNotRun when pytest exits with anything but 0 (all passed) or 1 (some failed),
     or writes no report, or selects no test."""
     report = copy / f"junit-{tag}.xml"
     log = copy / f"pytest-{tag}.log"
     cmd = [str(PYTHON), "-m", "pytest", "-q", "-p", "no:cacheprovider", "-p", "no:xdist", "--tb=line",
-           f"--junitxml={report}", *selection]  # fmt: skip
+           f"--junitxml={report}", *(["-x"] if first_failure else []), *selection]  # fmt: skip
     start = time.monotonic()
     # its own session, so that an interrupted check stops the engines it started too
     with open(log, "w") as out:
@@ -563,7 +580,7 @@ def run_tests(copy: Path, selection: tuple[str, ...], tag: str) -> tuple[list[st
     return failed, skipped, passed, seconds
 
 
-def run_mutation(mut: Mutation, workdir: Path) -> dict:
+def run_mutation(mut: Mutation, workdir: Path, first_failure: bool = False) -> dict:
     """Every selection of the mutation on its mutated copy: {selection: failed tests}."""
     copy = workdir / mut.name
     copy.mkdir()
@@ -575,7 +592,7 @@ def run_mutation(mut: Mutation, workdir: Path) -> dict:
     passed, seconds = 0, 0.0
     try:
         for i, selection in enumerate(mut.tests):
-            f, s, p, t = run_tests(copy, selection, f"{i}")
+            f, s, p, t = run_tests(copy, selection, f"{i}", first_failure)
             caught[" ".join(selection)] = f
             skipped += s
             passed += p
@@ -592,6 +609,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--check", action="store_true", help="only check that every pattern matches exactly once")
     ap.add_argument("--only", nargs="+", metavar="NAME", help="run these mutations only")
     ap.add_argument("--layer", choices=["engine", "analysis"], help="run the mutations of one layer only")
+    ap.add_argument("--first-failure", action="store_true", help="stop each mutated selection at its first failure")
+    ap.add_argument("--without", nargs="+", default=[], metavar="PATH", help="leave out the selections naming PATH")
     args = ap.parse_args(argv)
 
     mutations = MUTATIONS
@@ -602,6 +621,11 @@ def main(argv: list[str] | None = None) -> int:
         mutations = [m for m in MUTATIONS if m.name in args.only]
     if args.layer:
         mutations = [m for m in mutations if m.layer == args.layer]
+    if args.without:
+        mutations = [replace(m, tests=tuple(t for t in m.tests if not set(t) & set(args.without))) for m in mutations]
+        empty = [m.name for m in mutations if not m.tests]
+        if empty:
+            raise SystemExit(f"--without {' '.join(args.without)} leaves no selection for {', '.join(empty)}")
     check_patterns(mutations)
     print(f"{len(mutations)} mutations, every pattern matches exactly once in {ROOT}")
     if args.check:
@@ -619,7 +643,7 @@ def main(argv: list[str] | None = None) -> int:
                 return 1
             rows = []
             for mut in mutations:
-                res = run_mutation(mut, workdir)
+                res = run_mutation(mut, workdir, args.first_failure)
                 rows.append(res)
                 status = "CAUGHT" if res["failed"] else "MISSED"
                 print(f"{status:6s} {mut.name} ({res['seconds']:.0f} s): {', '.join(res['failed']) or '-'}", flush=True)
