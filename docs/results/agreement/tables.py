@@ -2,12 +2,14 @@
 
 `collect` reads the finished runs of a tree that ran the ensemble (a run is finished when its
 metrics.json exists), recomputes every run's metrics from its trace with this tree's code
-(studies/aggregate.py `study_runs`, as the pipeline's study_metrics rule does), keeps the
-seeds that both engines finished (the comparison is paired by seed) and judges them with
-studies/crosscheck.py `engine_agreement` at the config's margins, as the crosscheck rule
-does. It writes runs.csv (the paired runs), agreement.csv and plan.csv (per case: the seeds
-planned by the seed plan, the runs finished per engine and the pairs judged), so a case
-judged on fewer seeds than its plan says so. `readme` prints the README's tables from them.
+(studies/aggregate.py `study_runs`, as the pipeline's study_metrics rule does), keeps, per
+engine, the seeds that it and the reference both finished (the comparison is paired by
+seed) and judges them with studies/crosscheck.py `engine_agreement` at the config's margins,
+as the crosscheck rule does. An engine runs the seed plan's seeds (LIGGGHTS), or the sample
+of its own stated in SAMPLES before its runs (YADE: a few cases, a few of the plan's seeds).
+It writes runs.csv (the paired runs), agreement.csv and plan.csv (per case and engine: the
+seeds planned, the runs finished and the pairs judged), so a case judged on fewer seeds than
+its plan says so. `readme` prints the README's tables from them.
 
     .venv/bin/python docs/results/agreement/tables.py collect TREE docs/results/agreement/ensemble
     .venv/bin/python docs/results/agreement/tables.py readme docs/results/agreement/ensemble
@@ -36,6 +38,10 @@ CASES = [
 ]
 MEASURES = [("e_diss_3periods", "energy 3 periods", "mJ", 1000.0), ("decay_time", "decay time", "s", 1.0)]
 OVERLAY = "config/ensembles/agreement.yaml"
+# An engine that runs a sample of its own instead of the seed plan (stated before its runs,
+# from its measured cost per run: config/ensembles/agreement_yade.yaml): (study, case) -> its
+# seeds, all of them seeds of the plan, so each pairs with the reference's run of that seed.
+SAMPLES = {"yade": {("number", "n30"): list(range(101, 107))}}
 
 
 def _merged(base: dict, over: dict) -> dict:
@@ -46,7 +52,7 @@ def _merged(base: dict, over: dict) -> dict:
     return out
 
 
-def collect(tree: Path, out: Path) -> None:
+def collect(tree: Path, out: Path, engines: list[str] | None = None) -> None:
     from damper_analysis.studies import seeds as study_seeds
     from damper_analysis.studies.aggregate import study_runs
     from damper_analysis.studies.crosscheck import engine_agreement
@@ -55,32 +61,33 @@ def collect(tree: Path, out: Path) -> None:
     plan = study_seeds.SeedPlan.from_config({**cfg["seeds"], "pilot": str(tree / cfg["seeds"]["pilot"])})
     pilot = pd.read_csv(plan.pilot)
     seeds = study_seeds.planned_seeds(plan, pilot, CASES)
-    engines = list(cfg["engines"])
+    engines = list(engines or cfg["engines"])
     reference = cfg["crosscheck"]["reference"]
     cal = cfg.get("calibration", {})
     parameter = cal.get("parameter") if cal.get("enabled") else None
     runs, status = [], []
     for study, case in CASES:
+        planned = {e: seeds[(study, case)] if e not in SAMPLES else SAMPLES[e].get((study, case), []) for e in engines}
         done = {
-            e: [
-                s
-                for s in seeds[(study, case)]
-                if (tree / f"results/runs/{study}/{case}/{e}/seed{s}/metrics.json").exists()
-            ]
+            e: [s for s in planned[e] if (tree / f"results/runs/{study}/{case}/{e}/seed{s}/metrics.json").exists()]
             for e in engines
         }
-        paired = [s for s in seeds[(study, case)] if all(s in done[e] for e in engines)]
-        status.append(
-            {
-                "study": study,
-                "case": case,
-                "planned": len(seeds[(study, case)]),
-                **{f"done_{e}": len(done[e]) for e in engines},
-                "pairs": len(paired),
-                "complete": len(paired) == len(seeds[(study, case)]),
-            }
-        )
-        keys = [(case, e, s) for s in paired for e in engines]
+        paired = {e: [s for s in done[e] if s in done[reference]] for e in engines if e != reference}
+        for e, pairs in paired.items():
+            status.append(
+                {
+                    "study": study,
+                    "case": case,
+                    "engine": e,
+                    "planned": len(planned[e]),
+                    "done_reference": len(done[reference]),
+                    "done_engine": len(done[e]),
+                    "pairs": len(pairs),
+                    "complete": len(pairs) == len(planned[e]) > 0,
+                }
+            )
+        ref_seeds = sorted({s for pairs in paired.values() for s in pairs})
+        keys = [(case, reference, s) for s in ref_seeds] + [(case, e, s) for e, pairs in paired.items() for s in pairs]
         if not keys:
             continue
         table, _ = study_runs(
@@ -104,15 +111,21 @@ def collect(tree: Path, out: Path) -> None:
 
 
 def table(agreement: pd.DataFrame, runs: pd.DataFrame, plan: pd.DataFrame, engines: list[str]) -> str:
-    """One row per case and measure: the reference's mean, each engine's difference as its
-    interval (its kind and n in the cell) and its verdict, and the pairs judged of those planned."""
+    """One row per case and measure that one of `engines` runs: the reference's mean, each
+    engine's difference as its interval (its kind and n in the cell), its verdict and the
+    pairs judged of those planned."""
     head = ["case", "measure", "reference mean (sd), n"]
     for e in engines:
-        head += [f"{e} - reference (90 % interval, kind and n)", "verdict (seeds to settle)"]
-    head.append("seed pairs judged / planned")
+        head += [
+            f"{e} - reference (90 % interval, kind and n)",
+            f"{e} verdict (seeds to settle)",
+            f"{e} pairs / planned",
+        ]
     lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for study, case in CASES:
-        p = plan[(plan["study"] == study) & (plan["case"] == case)].iloc[0]
+        mine = plan[(plan["study"] == study) & (plan["case"] == case) & plan["engine"].isin(engines)]
+        if not (mine["planned"] > 0).any():
+            continue  # a case none of these engines runs
         for measure, label, unit, scale in MEASURES:
             ref = runs[(runs["study"] == study) & (runs["case"] == case) & (runs["engine"] == "reference")][measure]
             cells = [f"{study} {case}", label]
@@ -122,6 +135,11 @@ def table(agreement: pd.DataFrame, runs: pd.DataFrame, plan: pd.DataFrame, engin
                 else "no pair finished"
             )
             for e in engines:
+                sel_p = plan[(plan["study"] == study) & (plan["case"] == case) & (plan["engine"] == e)]
+                if sel_p.empty or sel_p.iloc[0]["planned"] == 0:
+                    cells += ["", "not run", "0 / 0"]
+                    continue
+                p = sel_p.iloc[0]
                 sel = agreement[
                     (agreement["study"] == study)
                     & (agreement["case"] == case)
@@ -129,7 +147,7 @@ def table(agreement: pd.DataFrame, runs: pd.DataFrame, plan: pd.DataFrame, engin
                     & (agreement["measure"] == measure)
                 ]
                 if sel.empty:
-                    cells += ["", "not judged"]
+                    cells += ["", "not judged", f"{p['pairs']} / {p['planned']} (partial)"]
                     continue
                 r = sel.iloc[0]
                 cells.append(str(r["interval"]) if isinstance(r["interval"], str) else str(r["note"]))
@@ -141,8 +159,7 @@ def table(agreement: pd.DataFrame, runs: pd.DataFrame, plan: pd.DataFrame, engin
                     # rate is not the test's): said as what it is, never counted as a verdict
                     v = f"interim, {p['pairs']} of {p['planned']} pairs: {v}"
                 cells.append(f"**{v}**" if p["complete"] and r["verdict"] in ("agrees", "differs") else v)
-            short = "" if p["complete"] else " (partial)"
-            cells.append(f"{p['pairs']} / {p['planned']}{short}")
+                cells.append(f"{p['pairs']} / {p['planned']}" + ("" if p["complete"] else " (partial)"))
             lines.append("| " + " | ".join(cells) + " |")
     return "\n".join(lines)
 
@@ -150,18 +167,20 @@ def table(agreement: pd.DataFrame, runs: pd.DataFrame, plan: pd.DataFrame, engin
 def counts(agreement: pd.DataFrame, plan: pd.DataFrame) -> str:
     """Verdicts per engine and measure over the cases that ran their whole plan; the others
     listed with their pairs done of planned (not verdicts)."""
-    complete = {(r.study, r.case) for r in plan.itertuples() if r.complete}
-    short = [f"{r.case} {r.pairs}/{r.planned}" for r in plan.itertuples() if not r.complete]
     lines = [
-        "| engine | measure | cases on their whole plan | agrees | differs | inconclusive | not yet judged (pairs done / planned) |",
-        "|---|---|---|---|---|---|---|",
+        "| engine | measure | cases run on their whole plan | agrees | differs | inconclusive | not yet judged (pairs done / planned) | not run |",
+        "|---|---|---|---|---|---|---|---|",
     ]
     for (engine, measure), g in agreement.groupby(["engine", "measure"], sort=False):
+        ep = plan[plan["engine"] == engine]
+        complete = {(r.study, r.case) for r in ep.itertuples() if r.complete}
+        short = [f"{r.case} {r.pairs}/{r.planned}" for r in ep.itertuples() if r.planned and not r.complete]
+        unrun = [r.case for r in ep.itertuples() if not r.planned]
         g = g[[(s, c) in complete for s, c in zip(g["study"], g["case"])]]
         v = g["verdict"].value_counts()
         lines.append(
             f"| {engine} | {measure} | {len(g)} of {len(CASES)} | {v.get('agrees', 0)} | {v.get('differs', 0)} "
-            f"| {v.get('inconclusive', 0)} | {', '.join(short) or 'none'} |"
+            f"| {v.get('inconclusive', 0)} | {', '.join(short) or 'none'} | {', '.join(unrun) or 'none'} |"
         )
     return "\n".join(lines)
 
@@ -172,12 +191,13 @@ def main() -> None:
     c = sub.add_parser("collect", help="runs.csv, agreement.csv and plan.csv from a tree's finished runs")
     c.add_argument("tree", type=Path)
     c.add_argument("out", type=Path)
+    c.add_argument("--engines", nargs="+", help="engines to collect (default: the config's)")
     r = sub.add_parser("readme", help="the README's tables from a collect's output")
     r.add_argument("dir", type=Path)
     r.add_argument("--engines", nargs="+", default=["liggghts", "yade"])
     args = ap.parse_args()
     if args.command == "collect":
-        collect(args.tree, args.out)
+        collect(args.tree, args.out, args.engines)
         print(pd.read_csv(args.out / "plan.csv").to_string())
         return
     agreement, runs = pd.read_csv(args.dir / "agreement.csv"), pd.read_csv(args.dir / "runs.csv")
