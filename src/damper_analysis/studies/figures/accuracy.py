@@ -19,6 +19,7 @@ from damper_analysis.studies.figures.common import engine_color, save
 
 FLOOR = 1e-3  # % : |errors| below are drawn at it (a log axis has no zero)
 TARGET_STYLE: dict = {"color": "0.25", "ls": ":", "lw": 1.0}
+SHORT = {"e_diss_3periods": "energy in 3 periods", "decay_time": "decay time", "fit_decay_time": "fit's decay time"}
 
 
 def _label_of(labels: Mapping[str, str], study: str, case: str) -> str:
@@ -84,9 +85,9 @@ def accuracy_figure(
     fig.legend(handles=handles, loc="lower center", ncol=4, fontsize=9, frameon=False)
     head = headline(recs, engines, measures, labels, min(targets))
     fig.suptitle(
-        "What accuracy costs: each setting's error against its engine's converged one (pooled regression of all "
-        "the engine's runs)\n" + "\n".join(head),
-        fontsize=10.5,
+        "The cheapest setting that holds the tightest target (error against the engine's converged setting):\n"
+        + "\n".join(head),
+        fontsize=12,
         x=0.01,
         y=1.0,
         ha="left",
@@ -110,19 +111,19 @@ def headline(
         cells = []
         for m in measures:
             r = recs[(recs["engine"] == engine) & (recs["measure"] == m) & (recs["target"] == target)]
-            name = MEASURES.get(m, m).split(" (")[0]
+            name = SHORT.get(m, MEASURES.get(m, m))
             if not len(r) or not isinstance(r["setting"].iloc[0], str):
                 cells.append(f"{name}: none")
                 continue
             x = r.iloc[0]
             setting = _label_of(labels, *str(x["setting"]).split("/"))
             if x.get("converged"):
-                cells.append(f"{name} -> only the converged {setting}, {x['seconds']:.2g} s/run")
+                cells.append(f"{name}: only the converged {setting} at {x['seconds']:.2g} s/run")
             elif x["resolved"]:
-                cells.append(f"{name} -> {setting}, {x['seconds']:.2g} s/run")
+                cells.append(f"{name}: {setting} at {x['seconds']:.2g} s/run")
             else:
-                cells.append(f"{name} -> {setting}, {x['seconds']:.2g} s/run, NOT resolved")
-        lines.append(f"holds {target:.0%} on {engine}:  " + "   |   ".join(cells))
+                cells.append(f"{name}: {setting} at {x['seconds']:.2g} s/run, NOT resolved")
+        lines.append(f"{target:.0%} on {engine}:  " + "   |   ".join(cells))
     return lines
 
 
