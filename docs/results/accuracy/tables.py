@@ -1,6 +1,7 @@
 """Build docs/results/accuracy/ from the runs made this session (whatever has finished):
 the ensemble in ACC (one or more working directories joined by commas, each with
-results/runs/{study}/{case}/{engine}/seed*/ + benchmarks) and the deterministic runs in DET.
+results/runs/{study}/{case}/{engine}/seed*/ + benchmarks) and the deterministic runs in DET
+(the same; each engine and seed from the first directory that has it: one bed).
 Uses the package's own analysis (the same calls as workflow/scripts/accuracy_table.py and
 accuracy_deterministic.py). SPLIT (optional, a seed number): the ensemble's seeds below it
 and from it on are two disjoint samples, each analysed alone; a recommendation is
@@ -25,7 +26,10 @@ from damper_analysis.studies.figures.accuracy import accuracy_figure, determinis
 from damper_analysis.studies.tables import merge_tables
 
 ACCS = [Path(a) for a in sys.argv[1].split(",")]
-DET, OUT, REPO = (Path(a) for a in sys.argv[2:5])
+DETS = [Path(a) for a in sys.argv[2].split(",")]
+OUT, REPO = (Path(a) for a in sys.argv[3:5])
+DET_RUNS = "results/accuracy/deterministic/runs/*/*/*/*/seed*/metrics.json"
+DET_RULES = ("run_accuracy_bed", "accuracy_bed_run")  # the rule's name now and before 2026-12-25
 SPLIT = int(sys.argv[5]) if len(sys.argv) > 5 else None
 OUT.mkdir(parents=True, exist_ok=True)
 studies = merge_tables([str(REPO / "config/studies/accuracy.yaml")])
@@ -39,15 +43,19 @@ default = tuple(cfg["default_case"].split("/"))
 paper = tuple(cfg["paper_case"].split("/"))
 
 # deterministic -------------------------------------------------------------------------
-runs, critical = {}, {}
-for m in sorted(glob.glob(str(DET / "results/accuracy/deterministic/runs/*/*/*/*/seed*/metrics.json"))):
+runs, critical, source = {}, {}, {}
+found = [(DET, m) for DET in DETS for m in sorted(glob.glob(str(DET / DET_RUNS)))]
+for DET, m in found:
     d = Path(m).parent
     ds, dc, engine, variant, seed = d.parts[-5], d.parts[-4], d.parts[-3], d.parts[-2], int(d.parts[-1][4:])
+    if source.setdefault((engine, seed), DET) != DET:
+        continue  # an engine and seed from one directory only: one bed
     scene = DET / f"results/accuracy/deterministic/scenes/{ds}/{dc}/seed{seed}.yaml"
     if scene not in critical:
         critical[scene] = stable_derived(load_scene(scene)).critical_step
-    bench = DET / f"results/benchmarks/run_accuracy_bed/{ds}/{dc}/{engine}/{variant}/seed{seed}.tsv"
-    if not bench.exists():
+    benches = [DET / f"results/benchmarks/{rule}/{ds}/{dc}/{engine}/{variant}/seed{seed}.tsv" for rule in DET_RULES]
+    bench = next((b for b in benches if b.exists()), None)
+    if bench is None:
         continue  # still finishing
     cpu = float(pd.read_csv(bench, sep="\t").iloc[-1]["cpu_time"])
     tr = read_trace(d)
