@@ -2,8 +2,9 @@
 # studies (damper_analysis.studies.joint_calibration; schema
 # workflow/schemas/calibration.schema.json): the box damper C per study (the studies cannot
 # share one set of conditions, config/studies/paper.yaml), the contact unknowns shared.
-# Both columns of Table 2 (the paper's DEM and its rig) are calibrated, each on its own, from
-# the same runs. SI units.
+# The measured column (the paper's rig) is calibrated; the simulated column (the paper's DEM)
+# is a second column of the same runs (add it to targets.table.columns), left out on
+# 2026-12-25 for compute. SI units.
 name: table2
 description: Table 2's decay times, C per study and the shared restitution and friction, on the reference solver
 assumptions:
@@ -40,7 +41,7 @@ parameters:
 targets:
   table:
     file: ../studies/paper.yaml
-    columns: [simulated, measured]
+    columns: [measured]
     measure: fit
     threshold: 0.05
     reading_error: 0.029
@@ -50,6 +51,6 @@ method:
   seeds: [1, 2]
   design: {points: 10, seed: 0}
   refinement: {rounds: 0, points: 2}
-  mcmc: {walkers: 32, steps: 4000, burn: 1000, thin: 10, seed: 0}
+  mcmc: {walkers: 24, steps: 2500, burn: 700, thin: 6, seed: 0}
   level: 0.9
   budget_runs: 400

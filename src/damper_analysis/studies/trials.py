@@ -23,7 +23,6 @@ from __future__ import annotations
 import hashlib
 import json
 import math
-import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -203,9 +202,9 @@ class DemSimulator:
             )
         cpu: dict[Path, float] = {}
         for k, run in enumerate(unique.values()):
-            c0 = time.process_time()
+            c0 = cpu_time()
             run_batch([run], self.engine, **self.options)
-            cpu[run.outdir] = time.process_time() - c0
+            cpu[run.outdir] = cpu_time() - c0
             with (self.workdir / CPU_LOG).open("a") as fh:  # every run's CPU, across restarts
                 fh.write(f"{run.outdir.relative_to(self.workdir)},{cpu[run.outdir]:.3f},{int(run.error is None)}\n")
             failed = f" FAILED: {run.error}" if run.error else ""
@@ -263,6 +262,15 @@ class DemSimulator:
 
 
 CPU_LOG = "cpu_seconds.csv"  # folder,cpu_seconds,ok: one line per run made, appended (no header)
+
+
+def cpu_time() -> float:
+    """CPU seconds of this process and of its finished children (LIGGGHTS and YADE run as
+    child processes, which `time.process_time` does not count)."""
+    import resource
+
+    own, kids = resource.getrusage(resource.RUSAGE_SELF), resource.getrusage(resource.RUSAGE_CHILDREN)
+    return own.ru_utime + own.ru_stime + kids.ru_utime + kids.ru_stime
 
 
 def cpu_seconds(workdir: Path) -> tuple[int, float]:
