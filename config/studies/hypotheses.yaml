@@ -1,4 +1,4 @@
-# The hypothesis study (issue 11; damper_analysis.studies.hypotheses, target `hypotheses`):
+# The hypothesis study (damper_analysis.studies.hypotheses, target `hypotheses`):
 # why the paper's material and size trends differ from ours. Each *set* runs the paper's
 # studies (paper.yaml: cases, fit cases, Table 2) with some of the paper's unstated
 # assumptions changed, on the same packing seeds for every case of a study, on the
@@ -25,7 +25,7 @@
 paper: paper.yaml
 baseline: today           # the headline choice reads this set's seed spreads
 engine: reference
-seeds: [1, 2, 3, 4, 5, 6]  # packing seeds, shared by every case of a study (6: issue 11's minimum)
+seeds: [1, 2, 3, 4, 5, 6]  # packing seeds, shared by every case of a study (6: the study's minimum)
 # The decay time every set reads (and its calibration fits) unless it names its own: the
 # two-regime fit's time to 5 %. It reads the same peaks as the crossing, and it exists
 # even when a slow case's run ends before its tail reaches the threshold (read from the
@@ -45,10 +45,12 @@ bootstrap: {resamples: 2000, seed: 0}
 overrides:
   numerics.timestep_fraction: 0.5
 # The set that scores best on the reference is confirmed on LIGGGHTS with the same seeds and
-# the reference's calibrated C. Until 2026-12-25 that was the knee (the only set giving the
-# size order; docs/results/hypotheses/README.md); issue 26's sets choose it again after their
-# reference runs (the paper's law needs LIGGGHTS' tangential piece), so none is named here.
-confirm: {}
+# the reference's calibrated C. Until 2026-12-24 that was the knee (the only set giving the
+# size order; docs/results/hypotheses/README.md). Since 2026-12-25 it is the paper's law as
+# LIGGGHTS can run it: eq. 2 (`tangential no_history`; it refuses eq. 4, whose viscous
+# coefficient it ties to the restitution), the paper's-law set with the least mean rms_log
+# on the crossing (docs/results/hypotheses/paper_law_liggghts/).
+confirm: {set: paper_law_coulomb, engine: liggghts}
 
 assumptions:  # what the sets assume beyond paper.yaml and the base scene
   seeds: 6 packing seeds per case; with the headline measure's ~1-5 % spread a difference of ~2-4 % is resolved at 2 standard errors
@@ -229,7 +231,7 @@ sets:
     tests:
       - {study: size, order: paper}
 
-  # -- Issue 26 (stated 2026-12-25, before their runs) -------------------------------------
+  # -- The paper's law (stated 2026-12-25, before their runs) ---------------------------------
   # The paper's own law: eq. 1 with one damping constant c_n for every contact (anchored as
   # cn07: two steel 4 mm spheres at e = 0.7, the anchor whose set gave the number order) and
   # eq. 4, the viscous friction gamma_s |v_t| sqrt(delta) capped by mu |f_n|, no spring, no

@@ -1,8 +1,8 @@
-"""The markdown tables of docs/results/hypotheses/README.md ("Issue 26"): every set x study
-on the headline measure (the crossing) and, for issue 26's sets, their cases against Table 2.
+"""The markdown tables of docs/results/hypotheses/README.md ("2026-12-25: the paper's own contact law"): every set x study
+on the headline measure (the crossing) and, for the paper's-law sets, their cases against Table 2.
 Reads a hypothesis tables folder (results/hypotheses/ of a run: runs.csv, scores.csv,
 verdicts.csv) and the 2026-12-24 runs' tables rescored (rescored/scores.csv, rescored/verdicts.csv).
-Run from the repository root: python docs/results/hypotheses/issue26/summary.py RESULTS_DIR"""
+Run from the repository root: python docs/results/hypotheses/paper_law/summary.py RESULTS_DIR"""
 
 import sys
 from pathlib import Path

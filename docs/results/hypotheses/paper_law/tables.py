@@ -1,8 +1,9 @@
-"""The tables of issue 26's hypothesis sets from their finished run folders, complete or
-not (the calls of workflow/scripts/hypothesis_metrics.py and hypothesis_tables.py on the
-runs that finished; a case is scored on the seeds it has, n in cases.csv). Run from the
+"""The tables of hypothesis sets from their finished run folders, complete or not, on every
+engine that ran them (the calls of workflow/scripts/hypothesis_metrics.py and
+hypothesis_tables.py on the runs that finished; a case is scored on the seeds it has, n in
+cases.csv; release_amplitude/ and paper_law_liggghts/ are made by it too). Run from the
 root of the tree that ran them:
-    python docs/results/hypotheses/issue26/tables.py OUT SET [SET ...]"""
+    python docs/results/hypotheses/paper_law/tables.py OUT SET [SET ...]"""
 
 import glob
 import sys
@@ -18,6 +19,7 @@ from damper_analysis.studies import hypotheses as H
 from damper_analysis.studies.aggregate import run_row
 from damper_analysis.studies.calibration import read_calibration_record
 
+ENGINES = ("reference", "liggghts")
 out, names = Path(sys.argv[1]), sys.argv[2:]
 cfg = yaml.safe_load(open("config/config.yaml"))
 hs = H.load_hypotheses("config/studies/hypotheses.yaml", cfg["overrides"], only=names)
@@ -26,13 +28,13 @@ for name in names:
     s = hs.set(name)
     for st, study in s.studies.items():
         for case in study.cases:
-            for seed in hs.seeds:
-                run = Path(f"results/hypotheses/runs/{name}/{st}/{case}/reference/seed{seed}")
+            for engine, seed in ((e, seed) for e in ENGINES for seed in hs.seeds):
+                run = Path(f"results/hypotheses/runs/{name}/{st}/{case}/{engine}/seed{seed}")
                 if not (run / "trace.json").exists():
                     continue
                 trace = read_trace(run)
                 m = case_metrics(load_scene(run / "run_scene.yaml"), trace, cfg["metrics"]["threshold"], s.measure)
-                keys = {"set": name, "study": st, "case": case, "engine": "reference", "seed": seed}
+                keys = {"set": name, "study": st, "case": case, "engine": engine, "seed": seed}
                 rows.append(run_row(m, load_scene(run / "run_scene.yaml"), parameter="container.damper",
                                     meta=trace.meta, owner=name, **keys))  # fmt: skip
 runs = pd.DataFrame(rows)
