@@ -51,10 +51,13 @@ def table(scores: pd.DataFrame, verdicts: pd.DataFrame, names: list[str], engine
     return out
 
 
-def against_table2(runs: pd.DataFrame, name: str) -> list[str]:
+def against_table2(runs: pd.DataFrame, name: str, engine: str = "reference") -> list[str]:
     paper = study_table("config/studies/paper.yaml")
-    out = ["| study | case | ours: crossing (s) | paper simulated | paper measured |", "|---|---|---|---|---|"]
-    g = runs[(runs["set"] == name) & (runs["engine"] == "reference")]
+    out = [
+        f"| study | case | ours ({engine}): crossing (s) | paper simulated | paper measured |",
+        "|---|---|---|---|---|",
+    ]
+    g = runs[(runs["set"] == name) & (runs["engine"] == engine)]
     for st, study in paper.studies.items():
         for c, case in study.cases.items():
             v = g[(g["study"] == st) & (g["case"] == c)]["crossing_time"].dropna().to_numpy()
@@ -78,8 +81,8 @@ def main(results: Path) -> None:
     print("\n".join(table(scores, verdicts, old + new)))
     runs = pd.read_csv(results / "runs.csv")
     for name in new:
-        if name.startswith("paper_law"):
-            print(f"\n{name}:\n" + "\n".join(against_table2(runs, name)))
+        for engine in dict.fromkeys(runs[runs["set"] == name]["engine"]):
+            print(f"\n{name}, {engine}:\n" + "\n".join(against_table2(runs, name, engine)))
     head = yaml.safe_load((results / "headline.yaml").read_text())
     print("\ncalibrations:", yaml.safe_dump(head.get("calibrations"), sort_keys=False))
 
