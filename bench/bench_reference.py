@@ -30,8 +30,9 @@ LIGGGHTS on the same bed (--liggghts, on when `liggghts` is installed): for each
 settled bed's positions become an explicit-positions scene (baseline.yaml's steel 45Mn2,
 the same box, dt), run through the package's LIGGGHTS deck (damper_analysis.engines.liggghts;
 one process, the box held for --liggghts-settle s, then --steps steps after release, all of
-them timed by LIGGGHTS' own Loop time, which includes the deck's energy computes as the
-reference's time includes its tallies). A scene's explicit positions must not overlap, so
+them timed, their CPU time as the reference's: the difference of two runs' process CPU
+times, with --steps and twice as many (liggghts_timed); it includes the deck's energy
+computes as the reference's time includes its tallies). A scene's explicit positions must not overlap, so
 the bed is first spread by 3e-5 about the floor (gaps of ~0.1 um a contact); held for 2 ms,
 LIGGGHTS' bed closes them again (7,000 spheres: 2.31 open contacts per sphere at the end,
 the reference's 2.23; held for 0.5 ms, 1.60, and 4-10 % cheaper than held 2-4 ms).
@@ -153,19 +154,36 @@ def liggghts_scene(n: int, bed: dict, steps: int, dt: float, settle: float):
 
 
 def liggghts_timed(n: int, bed: dict, steps: int, dt: float, settle: float) -> dict:
-    """LIGGGHTS' Loop time per step of the run after release on the bed, and its open
-    contacts per sphere at the end (the entries of the last step in its contact dumps)."""
+    """LIGGGHTS' CPU time per step of the run after release on the bed (us_step), its Loop
+    time per step as logged (wall_us_step), and its open contacts per sphere at the end (the
+    entries of the last step in its contact dumps).
+
+    LIGGGHTS 3.8 logs elapsed time only, which a loaded machine inflates against the
+    reference's CPU time. So the deck runs twice, with `steps` and 2 x `steps` after the same
+    hold, and the difference of the two processes' CPU times (the kernel's account of the
+    child, user + system) is the CPU time of `steps` steps: start-up, hold and the reading of
+    the deck cancel."""
     from damper_analysis.engines.liggghts.adapter import LiggghtsEngine
     from damper_analysis.engines.liggghts.deck import CONTACTS_LAST
     from damper_analysis.engines.liggghts.reader import read_local_dump
 
-    with tempfile.TemporaryDirectory(prefix="bench_reference_liggghts_") as tmp:
-        meta = LiggghtsEngine().run(liggghts_scene(n, bed, steps, dt, settle), Path(tmp)).meta
-        contacts = 0
-        for every, last in CONTACTS_LAST.items():  # the last step has its own file when off the row grid
-            dumps = {**read_local_dump(Path(tmp) / last), **read_local_dump(Path(tmp) / every)}
-            contacts += len(dumps[max(dumps)])
-    return dict(us_step=float(meta["us_per_step"]), contacts=contacts / n)
+    def child_cpu() -> float:
+        u = resource.getrusage(resource.RUSAGE_CHILDREN)
+        return u.ru_utime + u.ru_stime
+
+    cpu = {}
+    for k in (1, 2):
+        with tempfile.TemporaryDirectory(prefix="bench_reference_liggghts_") as tmp:
+            c0 = child_cpu()
+            meta = LiggghtsEngine().run(liggghts_scene(n, bed, k * steps, dt, settle), Path(tmp)).meta
+            cpu[k] = child_cpu() - c0
+            if k == 1:
+                loop_us = float(meta["us_per_step"])
+                contacts = 0
+                for every, last in CONTACTS_LAST.items():  # the last step has its own file when off the row grid
+                    dumps = {**read_local_dump(Path(tmp) / last), **read_local_dump(Path(tmp) / every)}
+                    contacts += len(dumps[max(dumps)])
+    return dict(us_step=1e6 * (cpu[2] - cpu[1]) / steps, wall_us_step=loop_us, contacts=contacts / n)
 
 
 LAMMPS = "lmp"  # Debian's `lammps` package (its GRANULAR package): apt-get install lammps
@@ -475,7 +493,7 @@ def main(argv=None):
     print(
         f"(us columns: CPU time of the {a.threads[0]}-thread run; wall: elapsed time per thread count; "
         f"fastest of {a.repeat} rounds"
-        + ("; LIGGGHTS: its Loop time, one process" if a.liggghts else "")
+        + ("; LIGGGHTS: CPU time, one process, two runs differenced" if a.liggghts else "")
         + (
             f"; LAMMPS: the CPU time of its Loop time, one process, after {a.lammps_settle} untimed steps"
             if a.lammps
