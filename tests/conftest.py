@@ -156,19 +156,24 @@ def pytest_runtest_protocol(item, nextitem):
 def pytest_runtest_makereport(item, call):
     outcome = yield
     now = _cpu_seconds()
-    outcome.get_result().user_properties.append(("cpu_seconds", now - item.stash.get(_CPU_MARK, now)))
+    report = outcome.get_result()
+    report.user_properties.append(("cpu_seconds", now - item.stash.get(_CPU_MARK, now)))
     item.stash[_CPU_MARK] = now
+    for mark in item.iter_markers("xdist_group"):
+        report.user_properties.append(("xdist_group", mark.kwargs.get("name", mark.args[0] if mark.args else "")))
+        break
 
 
 _CPU_MARK = pytest.StashKey[float]()
-_CPU: dict[str, list] = {}  # nodeid -> [cpu s, wall s, worker]
+_CPU: dict[str, list] = {}  # nodeid -> [cpu s, wall s, worker, xdist group]
 
 
 def pytest_runtest_logreport(report):
-    cpu = dict(report.user_properties).get("cpu_seconds")
+    props = dict(report.user_properties)
+    cpu = props.get("cpu_seconds")
     if cpu is None:
         return
-    entry = _CPU.setdefault(report.nodeid, [0.0, 0.0, getattr(report, "node", None)])
+    entry = _CPU.setdefault(report.nodeid, [0.0, 0.0, getattr(report, "node", None), props.get("xdist_group")])
     entry[0] += cpu
     entry[1] += report.duration
 
@@ -179,10 +184,10 @@ def pytest_terminal_summary(terminalreporter, exitstatus, config):
         return
     tr = terminalreporter
     tr.write_sep("=", f"slowest {n} by CPU (s: cpu, wall; with the children each waited for)")
-    for nodeid, (cpu, wall, _) in sorted(_CPU.items(), key=lambda kv: -kv[1][0])[: n or None]:
+    for nodeid, (cpu, wall, _, _) in sorted(_CPU.items(), key=lambda kv: -kv[1][0])[: n or None]:
         tr.write_line(f"{cpu:8.1f} {wall:8.1f}  {nodeid}")
     workers: dict[str, list[float]] = {}
-    for cpu, wall, node in _CPU.values():
+    for cpu, wall, node, _ in _CPU.values():
         name = getattr(getattr(node, "gateway", None), "id", "main")
         totals = workers.setdefault(name, [0.0, 0.0, 0])
         totals[0] += cpu
@@ -190,6 +195,14 @@ def pytest_terminal_summary(terminalreporter, exitstatus, config):
         totals[2] += 1
     for name, (cpu, wall, count) in sorted(workers.items()):
         tr.write_line(f"worker {name}: {count} tests, {cpu:.0f} CPU s, {wall:.0f} s of test time")
+    groups: dict[str, list[float]] = {}  # each runs on one worker: the chains to balance
+    for cpu, _, _, group in _CPU.values():
+        if group:
+            totals = groups.setdefault(group, [0.0, 0])
+            totals[0] += cpu
+            totals[1] += 1
+    for name, (cpu, count) in sorted(groups.items(), key=lambda kv: -kv[1][0])[:10]:
+        tr.write_line(f"group {name}: {count} tests, {cpu:.0f} CPU s")
 
 
 def drawn_png(path: Path) -> bool:
