@@ -540,6 +540,8 @@ def calibrate_jointly(problem: Problem, workdir: str | Path, log: Callable[[str]
                     "inside": bool(iv.low <= value <= iv.high) if obs is not None else None,
                     "log_predictive_density": p.log_density,
                     "seed_sd_log": math.sqrt(cov[j, j]),
+                    # the emulator's own sd at the posterior: what a larger design would remove
+                    "emulator_sd_log": math.sqrt(float(np.mean(emus[j].predict(post.unit)[1]))),
                 }
             )
         loo = []
@@ -734,7 +736,8 @@ def result_html(result: Result, record: dict, title: str) -> str:
         lines.append(
             f"<h4>Predictions</h4><p>Each target's {pct} posterior predictive interval (what one more run, or one "
             "more reading, would give: the posterior, the emulator's own variance, one run's seed spread, the "
-            "reading error) with every target fitted, and with the target left out (leave-one-out).</p>"
+            "reading error) with every target fitted, and with the target left out (leave-one-out); the "
+            "emulator's own sd at the posterior (what more design points would remove) beside one run's seed sd.</p>"
         )
         rows = []
         for r in c.predictive:
@@ -750,6 +753,8 @@ def result_html(result: Result, record: dict, title: str) -> str:
                     inside[r["inside"]],
                     f"[{num(loo['low'])}, {num(loo['high'])}]" if loo else "-",
                     inside[loo.get("inside")] if loo else "-",
+                    num(r.get("emulator_sd_log")),
+                    num(r.get("seed_sd_log")),
                 ]
             )
         lines.append(
@@ -763,6 +768,8 @@ def result_html(result: Result, record: dict, title: str) -> str:
                     "inside",
                     f"leave-one-out {pct} interval",
                     "inside",
+                    "emulator sd (log)",
+                    "seed sd (log)",
                 ],
                 rows,
             )
@@ -786,19 +793,15 @@ def result_html(result: Result, record: dict, title: str) -> str:
         lines.append(
             "<h3>What the targets feel</h3><p>Main effect of each unknown on each target (the range of the "
             "emulator's mean over the unknown's bounds, the others averaged over the prior; log scale) over one "
-            "run's seed spread (sd of the log): below ~1 a target cannot tell the unknown from packing noise.</p>"
+            "run's seed spread (sd of the log): below ~1 a target cannot tell the unknown from packing noise; - where a target does not depend on it.</p>"
         )
+        unknowns = list(dict.fromkeys(r["unknown"] for r in result.sensitivity))
+        ratio = {(r["target"], r["unknown"]): r["ratio_to_seed_sd"] for r in result.sensitivity}
         rows = [
-            [
-                esc(r["target"]),
-                esc(r["unknown"]),
-                num(r["main_effect"]),
-                num(r["seed_sd_log"]),
-                num(r["ratio_to_seed_sd"], ".2f"),
-            ]
-            for r in result.sensitivity
+            [esc(t)] + [num(ratio.get((t, u)), ".2f") for u in unknowns]
+            for t in dict.fromkeys(r["target"] for r in result.sensitivity)
         ]
-        lines.append(table(["target", "unknown", "main effect (log)", "seed sd (log)", "ratio"], rows))
+        lines.append(table(["target (main effect / seed sd)", *unknowns], rows))
     lines.append("</body></html>")
     return "\n".join(lines) + "\n"
 
