@@ -1,6 +1,6 @@
 """The compiled time-step kernels.
 
-``make_stepper(gravity, tangential, rolling, damper, box_motion, parallel=, drive=, normal=)``
+``make_stepper(gravity, tangential, rolling, damper, box_motion, parallel=, drive=, normal=, damping=)``
 returns the ``@njit`` kernels of one combination of effects and law parts (``Kernels``).
 The flags and the parts' declarations (contact.LawPart) are closure constants, which numba
 freezes at compile time: the branch of an effect or law part that is off is folded away,
@@ -20,7 +20,9 @@ jax-md's ``velocity_verlet``, part by part:
     box          its half kick and drift (X += dt V, or X = A sin(2 pi f t))
     neighbours   a new Verlet list if a sphere went more than skin/2
     pair pass    F, T of the pairs at x_{n+1}, v_{n+1/2} (dashpots see the half step)
-    walls        the six planes' contacts; then the closing half kick v += dt/2 F/m
+    walls        the six planes' contacts
+    damping      the global damping of each sphere's motion relative to the box (damping.py;
+                 none when off); then the closing half kick v += dt/2 F/m
     box          its force and closing half kick
     tallies      each mechanism's power at v_{n+1}, trapezoid-integrated
 
@@ -81,6 +83,7 @@ from .contact import NORMAL as NORMAL_PARTS
 from .contact import ROLLING as ROLLING_PARTS
 from .contact import TANGENTIAL as TANGENTIAL_PARTS
 from .contact import _stable_module_identities, effective_moduli
+from .damping import GLOBAL as DAMPING_PARTS
 
 # --- mechanism categories of the power tallies: plast/pnow and acc[category]
 C_NDAMP_PP, C_NDAMP_PW = 0, 1  # normal dashpot
@@ -91,8 +94,10 @@ NCAT = 8
 # --- further power-integrated tallies
 A_DAMPER = 8  # box dashpot C V^2
 A_INPUT = 9  # harmonic: power of the walls on the particles; drive: power of the force on the box
-A_SLIP_PP, A_SLIP_PW = 10, 11  # Coulomb slip work (booked per contact, not a power)
-NACC = 12
+A_GDAMP = 10  # global damping: -F . (v - v_box) - T . omega
+NPOW = 11  # the sampled powers (plast/pnow): the mechanisms, then A_DAMPER .. A_GDAMP
+A_SLIP_PP, A_SLIP_PW = 11, 12  # Coulomb slip work (booked per contact, not a power)
+NACC = 13
 # --- box state
 B_X, B_V, B_VH, B_F, B_REACT, B_STEP = 0, 1, 2, 3, 4, 5
 NBOX = 6
@@ -123,8 +128,10 @@ NCONST = 4
     K_GX_ND,
     K_GX_TD,
     K_GX_TS,
-) = range(14)
-K_POW = 14  # K_POW + category: power of that mechanism
+    K_GDAMP,
+    K_DREACT,
+) = range(16)
+K_POW = 16  # K_POW + category: power of that mechanism
 NBS = K_POW + NCAT
 NBLK = 64  # at most; the count depends on the number of spheres only, never on the threads
 
@@ -141,7 +148,9 @@ class Bodies(NamedTuple):
     """The spheres: state (n, 3) and constants (n,).  ``amat = (1-nu^2)/E`` and
     ``bmat = 2(2-nu)(1+nu)/E`` are the per-body parts of Yeff and Geff (the pairs' are
     combined in ``Neighbours.const`` at each list build); ``yeff_wall``, ``geff_wall``
-    are the sphere's Yeff and Geff against the walls, set once by the driver."""
+    are the sphere's Yeff and Geff against the walls, set once by the driver.  ``fdamp``,
+    ``tdamp``: the global damping's force and torque of the last force pass (one row when
+    it is off)."""
 
     pos: np.ndarray
     vel: np.ndarray
@@ -156,6 +165,8 @@ class Bodies(NamedTuple):
     bmat: np.ndarray
     yeff_wall: np.ndarray
     geff_wall: np.ndarray
+    fdamp: np.ndarray
+    tdamp: np.ndarray
 
 
 class Params(NamedTuple):
@@ -185,6 +196,7 @@ class Params(NamedTuple):
     drive_force: float
     omega_d: float
     skin: float
+    damping: float  # the global damping's coefficient: alpha (1/s, viscous) or alpha_l (local)
 
 
 class Neighbours(NamedTuple):
@@ -295,7 +307,7 @@ def _source_key() -> int:
     import pathlib
 
     h = hashlib.sha256()
-    for f in ("contact.py", "kernels.py"):
+    for f in ("contact.py", "damping.py", "kernels.py"):
         h.update((pathlib.Path(__file__).with_name(f)).read_bytes())
     return int(h.hexdigest()[:15], 16) | 1  # never 0
 
@@ -426,6 +438,7 @@ class Kernels(NamedTuple):
     contact: object
     pair_contact: object
     wall_contact: object
+    damping: object
 
 
 def _law_part(table, kind, name):
@@ -446,11 +459,13 @@ def make_stepper(
     parallel: bool = False,
     drive: bool = False,
     normal: str = "hertz",
+    damping: str = "off",
 ):
     """Build the kernels for one combination of effects and law parts (module docstring).
 
     ``normal``, ``tangential``, ``rolling``: the names of the law's parts in
-    contact.NORMAL, contact.TANGENTIAL, contact.ROLLING ("off" is the OFF variant).
+    contact.NORMAL, contact.TANGENTIAL, contact.ROLLING ("off" is the OFF variant);
+    ``damping``: the global damping's form in damping.GLOBAL ("off": none).
     setup(hold, bodies, nb, walls, pairs, wall_contacts, prm, box, tallies): build the
         neighbour list, evaluate forces without advancing the tangential history (as
         LIGGGHTS' setup before a run) and sample the tally powers at the current state.
@@ -471,6 +486,9 @@ def make_stepper(
     TANGENTIAL = TANGENTIAL_PART.acts  # a tangential force: lever arms, its contact columns, its tallies
     HISTORY = TANGENTIAL_PART.history  # ... that carries a history from step to step
     ROLLING = ROLLING_PART.acts
+    DAMPING_PART = _law_part(DAMPING_PARTS, "damping", damping)
+    damping_law = DAMPING_PART.fn
+    DAMPING = DAMPING_PART.acts
     GRAVITY = bool(gravity)
     DAMPER = bool(damper)
     MOTION = _MOTION_CODE[box_motion]
@@ -482,7 +500,9 @@ def make_stepper(
         raise ValueError("drive needs box_motion='free'")
     WALL_NORMALS = _WALL_NORMALS
     SRC = _SOURCE_KEY  # see "disk cache" above
-    LAW = f"{NORMAL_PART.name}_{TANGENTIAL_PART.name}_{ROLLING_PART.name}"
+    LAW = f"{NORMAL_PART.name}_{TANGENTIAL_PART.name}_{ROLLING_PART.name}" + (
+        f"_{DAMPING_PART.name}" if DAMPING else ""  # (the names of the kernels without it as before)
+    )
     KEY = f"{GRAVITY}-{LAW}-{DAMPER}-{MOTION}-{PARALLEL}-{DRIVE}-{cache}-{SRC}"
     TAG = f"g{GRAVITY:d}d{DAMPER:d}p{PARALLEL:d}" + ("F" if DRIVE else "") + f"_{box_motion}_{LAW}"
 
@@ -641,6 +661,14 @@ def make_stepper(
             p_roll = dot(rt, sub(wi, wj))
         return p_nd, p_td, p_ts, p_roll
 
+    @inlined_kernel
+    def global_damping(f, t, vr, w, m, inertia, alpha):
+        """The global damping's force and torque on one sphere (damping.py, as built):
+        f, t its unbalanced force and torque, vr its velocity relative to the box."""
+        if DAMPING:
+            return damping_law(f, t, vr, w, m, inertia, alpha)
+        return ZERO3, ZERO3
+
     # ------------------------------------------------------------- a block's share of a part
     # (spheres lo .. hi-1 or pairs lo .. hi-1; inlined into the step's loops over blocks)
     @block_kernel
@@ -654,6 +682,40 @@ def make_stepper(
             for d in range(3):
                 vel[i, d] += im * bodies.force[i, d]
                 omega[i, d] += ii * bodies.torque[i, d]
+
+    @block_kernel
+    def damping_block(b, lo, hi, bodies, prm, box, blk):
+        """Spheres lo .. hi-1 of block b: the global damping at the half-step velocities
+        relative to the box's (which the dashpots see too), added to their force and torque
+        and kept for the power samples; its reaction on the box (x) into blk[b]."""
+        vel = bodies.vel
+        omega = bodies.omega
+        vb = box[B_VH]
+        react = 0.0
+        for i in range(lo, hi):
+            f = row(bodies.force, i)
+            t = row(bodies.torque, i)
+            vr = (vel[i, 0] - vb, vel[i, 1], vel[i, 2])
+            fd, td = global_damping(f, t, vr, row(omega, i), bodies.mass[i], 1.0 / bodies.inv_inertia[i], prm.damping)
+            put(bodies.force, i, 0, axpy(1.0, f, fd))
+            put(bodies.torque, i, 0, axpy(1.0, t, td))
+            put(bodies.fdamp, i, 0, fd)
+            put(bodies.tdamp, i, 0, td)
+            react -= fd[0]
+        blk[b, K_DREACT] = react
+
+    @block_kernel
+    def damping_power_block(b, lo, hi, bodies, box, blk):
+        """The global damping's power on spheres lo .. hi-1 at the current velocities,
+        relative to the box: F . (v - v_box) + T . omega, into blk[b]."""
+        V = box[B_V]
+        vel = bodies.vel
+        p = 0.0
+        for i in range(lo, hi):
+            fd = row(bodies.fdamp, i)
+            vr = (vel[i, 0] - V, vel[i, 1], vel[i, 2])
+            p += dot(fd, vr) + dot(row(bodies.tdamp, i), row(bodies.omega, i))
+        blk[b, K_GDAMP] = p
 
     @block_kernel
     def drift(bodies, x_ref, lo, hi, dt):
@@ -1096,6 +1158,8 @@ def make_stepper(
             if PARALLEL:
                 gather(bodies, nb, prm, lo, hi)
             wall_block(b, lo, hi, dt_history, bodies, walls, wc, prm, box, blk)
+            if DAMPING:
+                damping_block(b, lo, hi, bodies, prm, box, blk)
             if dth != 0.0:
                 half_kick(bodies, lo, hi, dth)
         # ---- the block sums, in block order
@@ -1110,6 +1174,8 @@ def make_stepper(
             nc_pp += blk[b, K_NC_PP]
             nc_pw += blk[b, K_NC_PW]
             react += blk[b, K_REACT]
+            if DAMPING:
+                react += blk[b, K_DREACT]  # the damping's reaction: a force of the particles on the box
             st[S_MAXOV] = max(st[S_MAXOV], blk[b, K_MAXOV])
             st[S_MAXFN] = max(st[S_MAXFN], blk[b, K_MAXFN])
             if TANGENTIAL:
@@ -1179,8 +1245,11 @@ def make_stepper(
             b = tallies.order[q] if PARALLEL else q
             power_block(b, block(b, npair, nblk)[0], bodies, pc, False, blk)
             power_block(b, 6 * block(b, n, nblk)[0], bodies, wc, True, blk)
+            if DAMPING:
+                lo, hi = block(b, n, nblk)
+                damping_power_block(b, lo, hi, bodies, box, blk)
         V = box[B_V]
-        for c in range(NCAT + 2):
+        for c in range(NPOW):
             pw[c] = 0.0
         gx_nd = 0.0
         gx_td = 0.0
@@ -1191,6 +1260,8 @@ def make_stepper(
             gx_nd += blk[b, K_GX_ND]
             gx_td += blk[b, K_GX_TD]
             gx_ts += blk[b, K_GX_TS]
+            if DAMPING:
+                pw[A_GDAMP] += blk[b, K_GDAMP]
         # the box's share of the wall contacts: the reaction -g_x at the wall's velocity V
         pw[C_NDAMP_PW] -= gx_nd * V
         if TANGENTIAL:
@@ -1220,6 +1291,9 @@ def make_stepper(
             plast[c] = pnow[c]
         acc[A_INPUT] += dth * (plast[A_INPUT] + pnow[A_INPUT])
         plast[A_INPUT] = pnow[A_INPUT]
+        if DAMPING:
+            acc[A_GDAMP] -= dth * (plast[A_GDAMP] + pnow[A_GDAMP])
+            plast[A_GDAMP] = pnow[A_GDAMP]
 
     # ------------------------------------------------------------- a run
     @kernel
@@ -1272,5 +1346,14 @@ def make_stepper(
                 return
 
     return Kernels(
-        setup, run_steps, neighbours, pair_pass, wall_pass, sample_powers, contact, pair_contact, wall_contact
+        setup,
+        run_steps,
+        neighbours,
+        pair_pass,
+        wall_pass,
+        sample_powers,
+        contact,
+        pair_contact,
+        wall_contact,
+        global_damping,
     )

@@ -88,6 +88,12 @@ class Problem:
     drive_force: float | None = None
     drive_frequency: float | None = None
     settle_time: float | None = None
+    # the global damping of each particle's motion relative to the box (damping.py):
+    # "off", "viscous" (F = -alpha m (v - v_box), coefficient alpha in 1/s) or "local"
+    # (Cundall's F_k = -alpha_l |f_k| sign(v_k - v_box,k), coefficient alpha_l in (0, 1));
+    # from the release (the settling stage runs without it)
+    global_damping: str = "off"
+    global_damping_coefficient: float | None = None
     record_particles: bool = False
     threads: int = 1  # kernel threads; results are the same bits for any count
     # derived, filled by __post_init__
@@ -182,6 +188,16 @@ class Problem:
                 )
         if self.gravity is not None:
             self.gravity = _finite_positive("gravity", self.gravity)
+        kinds = ("off", "viscous", "local")
+        if self.global_damping not in kinds:
+            raise ValueError(f"global_damping={self.global_damping!r}: must be one of {kinds}")
+        name, c = "global_damping_coefficient", self.global_damping_coefficient
+        if self.global_damping == "off":
+            _must_be_none(name, c, "with global_damping='off'")
+        else:
+            c = self.global_damping_coefficient = _finite_positive(name, c)
+            if self.global_damping == "local" and not c < 1.0:
+                raise ValueError(f"{name}={c!r}: must be in (0, 1) with global_damping='local' (dimensionless)")
 
     def _validate_box(self):
         try:
@@ -285,6 +301,7 @@ class Problem:
             "drive": self.box_motion == "free" and self.drive_force is not None,
             "box_motion": self.box_motion,
             "settling": self.settle_time is not None,
+            "global_damping": self.global_damping,
         }
 
     @property

@@ -115,11 +115,15 @@ def simulate(p: Problem, progress=None) -> Result:
         drive_force=p.drive_force or 0.0,
         omega_d=2.0 * math.pi * (p.drive_frequency or 0.0),
         skin=skin,
+        damping=p.global_damping_coefficient or 0.0,
     )
     yeff_wall, geff_wall = effective_moduli(amat, prm.a_wall, bmat, prm.b_wall)  # (n,) each
+    damped = p.global_damping != "off"
+    nd = n if damped else 1  # the global damping's force and torque: one row when it is off
     bodies = K.Bodies(
-        pos, vel, omega, force, torque, mass, inv_mass, inv_inertia, radius, amat, bmat, yeff_wall, geff_wall
-    )
+        pos, vel, omega, force, torque, mass, inv_mass, inv_inertia, radius, amat, bmat, yeff_wall, geff_wall,
+        np.zeros((nd, 3)), np.zeros((nd, 3)),
+    )  # fmt: skip
 
     friction = flags["friction"]
     # the law's parts (contact.NORMAL, TANGENTIAL, ROLLING): what the scene's effects select
@@ -180,8 +184,8 @@ def simulate(p: Problem, progress=None) -> Result:
     tallies = K.Tallies(
         acc=np.zeros(K.NACC),
         st=np.zeros(K.NST),
-        plast=np.zeros(K.NCAT + 2),
-        pnow=np.zeros(K.NCAT + 2),
+        plast=np.zeros(K.NPOW),
+        pnow=np.zeros(K.NPOW),
         blk=np.zeros((nblk, K.NBS)),
         order=K.block_order(nblk),
     )
@@ -198,15 +202,20 @@ def simulate(p: Problem, progress=None) -> Result:
         parallel=threads > 1,
         drive=flags["drive"],
         normal=law["normal"],
+        damping=p.global_damping,
     )
     if threads > 1:
         numba.set_num_threads(threads)
 
+    # the global damping acts from the release: the settling stage (the box held) runs without
+    # it, so a seed's settled bed is the same with and without it
+    prm_held = prm._replace(damping=0.0)
+
     def do_setup(hold):
-        kern.setup(hold, bodies, nb, walls, pc, wc, prm, box, tallies)
+        kern.setup(hold, bodies, nb, walls, pc, wc, prm_held if hold else prm, box, tallies)
 
     def do_steps(k, hold):
-        kern.run_steps(k, hold, bodies, nb, walls, pc, wc, prm, box, tallies)
+        kern.run_steps(k, hold, bodies, nb, walls, pc, wc, prm_held if hold else prm, box, tallies)
         if st[K.S_OVERFLOW]:
             raise InstabilityError(
                 f"at t={box[K.B_STEP] * dt:.6g} s: more than {cap} neighbour pairs ({maxc} a sphere); "
@@ -372,6 +381,9 @@ def simulate(p: Problem, progress=None) -> Result:
         col["e_diss_pp"] = pp
         col["e_diss_pw"] = pw
         col["e_diss_total"] = pp + pw + (acc[K.A_DAMPER] if flags["damper"] else 0.0)
+        if damped:
+            col["e_diss_global_damping"] = acc[K.A_GDAMP]
+            col["e_diss_total"] += acc[K.A_GDAMP]
         if harmonic or flags["drive"]:
             col["e_input"] = acc[K.A_INPUT]
         col["max_overlap_ratio"] = float(st[K.S_MAXOV])

@@ -326,6 +326,7 @@ def test_absent_effects_have_no_columns_and_no_compiled_code():
         "drive": False,
         "box_motion": "fixed",
         "settling": False,
+        "global_damping": "off",
     }
     assert set(off.columns) == {
         "t",

@@ -313,3 +313,43 @@ sets:
     title: Release from 0.2 mm (far below the knee)
     overrides:
       container.excitation.initial_displacement: 0.0002
+
+  # -- Issue 26, global damping (stated 2026-12-25 by t26d, before any run) -----------------
+  # The paper solves its equations "by dynamic relaxation" (docs/paper.md): such codes add
+  # a global damping of each particle's motion (docs/laws.md, "Global damping"), which the
+  # paper neither states nor sizes. Here it acts on the motion relative to the box (a damping
+  # of the absolute velocity would brake the box through a locked bed), with the default law
+  # otherwise (today's set) and C refitted per set and study on the fit case. The
+  # coefficients are assumptions (see `assumptions` of each set). Expected from the picture
+  # of issue 26: the damping takes energy only while the bed moves relative to the box
+  # (above the knee), so it shortens the active phase most where the bed slides most (small,
+  # light fills), which is the paper's number and material direction.
+  global_viscous: &global_damping
+    title: "Dynamic-relaxation viscous damping, alpha = 20/s relative to the box"
+    overrides:
+      effects.global_damping: {kind: viscous, coefficient: 20.0}
+    assumptions:
+      alpha: 20/s, a damping ratio alpha / (2 omega) = 0.17 at the box's omega = 58 rad/s; light against the critical damping (alpha = 2 omega_min) dynamic relaxation uses to reach a static state, strong enough to take a tenth of the bed's relative kinetic energy per box cycle
+    hypothesis: >-
+      The paper's runs carried the global damping of its dynamic-relaxation solver: a
+      mass-proportional drag on the bed's motion relative to the box adds a loss that acts
+      while the bed slides and collides, in proportion to the moving mass; with it the
+      paper's three orders follow.
+    supports: the three paper orders resolved in the paper's direction (number n100 < n70 < n30, material ceramic < steel < lead, size d4 < d5 < d8)
+    refutes: any neighbour pair of a paper order resolved the other way
+    tests:
+      - {study: number, order: paper}
+      - {study: material, order: paper}
+      - {study: size, order: paper}
+  global_local:
+    <<: *global_damping
+    title: "Cundall's local damping, alpha_l = 0.7 relative to the box"
+    overrides:
+      effects.global_damping: {kind: local, coefficient: 0.7}
+    assumptions:
+      alpha_l: 0.7, PFC's default local damping (Itasca), the value a dynamic-relaxation code applies unless told otherwise; YADE's examples use 0.2-0.4. A loss of 4 alpha_l of the energy of a linear oscillation per cycle (docs/laws.md), independent of frequency
+    hypothesis: >-
+      The paper's runs carried a dynamic-relaxation code's default local damping: a loss
+      proportional to each particle's unbalanced force, independent of its speed and
+      frequency, which takes most of the bed's relative motion at every impact; with it the
+      paper's three orders follow.

@@ -146,6 +146,8 @@ class Capabilities:
     label                how messages name the engine
     effects              the scene effects (model/scene.py `Effects`) it models
     law                  its contact-law parts (LawPart)
+    global_damping       the kinds of effects.global_damping it takes (a LawPart: the
+                         variants, and why another is not taken)
     tallies_dissipation  every dissipation mechanism tallied on its own, so the energy
                          balance is a real check (False: the contact dissipation is closed
                          by the balance, which then checks only the box)
@@ -156,6 +158,7 @@ class Capabilities:
     label: str
     effects: frozenset[str]
     law: Mapping[str, LawPart]
+    global_damping: LawPart = LawPart(("off",))
     tallies_dissipation: bool = True
     native_overlap: bool = False
     in_process: bool = False
@@ -163,9 +166,13 @@ class Capabilities:
     def refusal(self, scene: Scene) -> str | None:
         """What of the scene this engine cannot run (an effect it does not model, a contact
         law variant it does not take), or None."""
-        for effect, on in scene.effects.model_dump().items():
-            if on and effect not in self.effects:
+        for effect in scene.effects.active():
+            if effect not in self.effects:
                 return f"does not model {effect.replace('_', ' ')} (effects.{effect}): switch it off"
+        kind = scene.effects.global_damping.kind
+        if kind not in self.global_damping.variants:
+            note = self.global_damping.note
+            return f"does not take effects.global_damping.kind {kind!r}{': ' + note if note else ''}"
         for part, variant in scene.law_parts.items():
             taken = self.law.get(part)
             if variant != "off" and (taken is None or variant not in taken.variants):

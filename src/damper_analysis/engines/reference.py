@@ -90,6 +90,8 @@ def problem(plan: RunPlan) -> tuple[reference_solver.Problem, dict]:
         drive_force=scene.drive[0] if scene.drive else None,
         drive_frequency=scene.drive[1] if scene.drive else None,
         settle_time=scene.numerics.settling_time if fx.settling else None,
+        global_damping=fx.global_damping.kind,
+        global_damping_coefficient=fx.global_damping.coefficient,
         dt=dt,
         duration=scene.numerics.duration,
         output_interval=scene.numerics.output_interval,
@@ -110,6 +112,7 @@ class ReferenceEngine(Engine):
             # the Hertz-Mindlin spring and the paper's eqs. 4 and 2 (reference_solver/contact.py TANGENTIAL)
             "tangential": LawPart(("mindlin", "viscous_coulomb", "coulomb", "off")),
         },
+        global_damping=LawPart(("off", "viscous", "local")),  # reference_solver/damping.py
         tallies_dissipation=True,  # every mechanism's power integrated every step
         native_overlap=True,  # max_overlap_ratio in every trace
         in_process=True,

@@ -348,6 +348,51 @@ class Contact(_Strict):
         return self
 
 
+# The global damping a scene can ask for (`effects.global_damping.kind`): the damping of each
+# particle's motion that dynamic-relaxation DEM codes add (docs/laws.md, "Global damping"),
+# always relative to the box (a damping of the absolute velocity would damp the box's own
+# motion through the bed), its reaction on the box:
+#   off      none (the default; nothing is simulated)
+#   viscous  mass-proportional: F = -alpha m (v - v_box), `coefficient` alpha in 1/s
+#   local    Cundall's local (non-viscous) damping, per component:
+#            F_k = -alpha_l |F_k| sign(v_k - v_box,k), F the particle's unbalanced force;
+#            `coefficient` alpha_l dimensionless, in [0, 1) (PFC's and YADE's `damping`)
+GLOBAL_DAMPING_KINDS = ("off", "viscous", "local")
+
+
+class GlobalDamping(_Strict):
+    """A global (dynamic-relaxation) damping of the particles' motion relative to the box
+    (GLOBAL_DAMPING_KINDS): `coefficient` is alpha in 1/s (viscous) or alpha_l,
+    dimensionless in [0, 1) (local); none when off."""
+
+    kind: Literal["off", "viscous", "local"] = "off"
+    coefficient: Number | None = None
+
+    @model_validator(mode="after")
+    def _coefficient_of_its_kind(self) -> GlobalDamping:
+        c = self.coefficient
+        if self.kind == "off":
+            if c is not None:
+                raise ValueError(
+                    f"effects.global_damping.coefficient is {c} but kind is 'off'; remove it or set kind to "
+                    "'viscous' (alpha, 1/s) or 'local' (alpha_l, dimensionless)"
+                )
+        elif c is None:
+            raise ValueError(f"effects.global_damping kind {self.kind!r} needs a coefficient")
+        elif self.kind == "viscous" and not c > 0:
+            raise ValueError(f"effects.global_damping.coefficient {c}: alpha of 'viscous' must be > 0 (1/s)")
+        elif self.kind == "local" and not 0 < c < 1:
+            raise ValueError(
+                f"effects.global_damping.coefficient {c}: alpha_l of 'local' must be in (0, 1) (dimensionless; "
+                "1 would cancel every force)"
+            )
+        return self
+
+    @property
+    def on(self) -> bool:
+        return self.kind != "off"
+
+
 class Effects(_Strict):
     """The physics the scene calls for. An effect that is off is not simulated at all."""
 
@@ -356,7 +401,12 @@ class Effects(_Strict):
     rolling_resistance: bool = False
     damper: bool = False
     settling: bool = False
+    global_damping: GlobalDamping = GlobalDamping()
     # Forcing is not a switch here: it is container.excitation.kind "harmonic" or "force".
+
+    def active(self) -> list[str]:
+        """The names of the effects that are on."""
+        return [k for k in type(self).model_fields if (v := getattr(self, k)) is True or getattr(v, "on", False)]
 
 
 class Numerics(_Strict):
@@ -520,6 +570,8 @@ class Scene(_Strict):
             # the default law leaves the hash as it was before the law was a choice (run
             # folders written then still match their recorded scene)
             del data["contact"]["tangential"], data["contact"]["tangential_damping"]
+        if data["effects"]["global_damping"]["kind"] == "off":
+            del data["effects"]["global_damping"]  # likewise for the scenes without global damping
         text = json.dumps(data, sort_keys=True, separators=(",", ":"))
         return hashlib.sha256(text.encode()).hexdigest()[:16]
 

@@ -17,8 +17,12 @@ produce is absent, never filled with zeros):
     e_diss_history                       tangential-spring work neither stored nor slipped:
                                          LIGGGHTS' total-form spring F_t = -k_t(delta) s
                                          with k_t changing under load (can be negative)
+    e_diss_global_damping                cumulative dissipation of the global damping of the
+                                         particles' motion relative to the box
+                                         (effects.global_damping; docs/laws.md)
     e_diss_pp, e_diss_pw                 contact dissipation split particle-particle / -wall
-    e_diss_total                         all dissipation, including the damper
+    e_diss_total                         all dissipation, including the damper and the
+                                         global damping
     e_input                              cumulative work input of a prescribed motion
     max_overlap_ratio                    largest overlap / radius since the previous row
 
@@ -55,6 +59,7 @@ MECHANISMS = [
     "e_diss_friction",
     "e_diss_rolling",
     "e_diss_history",
+    "e_diss_global_damping",
 ]
 COLUMNS = [
     "t",

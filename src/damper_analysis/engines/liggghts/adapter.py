@@ -125,6 +125,13 @@ class LiggghtsEngine(ProcessEngine):
     capabilities = Capabilities(
         label="LIGGGHTS",
         effects=EVERY_EFFECT,
+        global_damping=LawPart(
+            ("off",),
+            note="LIGGGHTS 3.8 has no damping relative to a moving mesh: `fix viscous` is F = -gamma v of the "
+            "absolute velocity (one gamma per atom type: mass-proportional only for one mass per type; with the box "
+            "moving it would damp the box's motion through the bed), and it has no local (Cundall) damping (LAMMPS' "
+            "later `fix damping/cundall` is not in 3.8); the reference solver takes 'viscous' and 'local'",
+        ),
         # model hertz, tangential history | no_history, rolling_friction cdt (effects.py LAW_PARTS)
         law={
             **HERTZ_MINDLIN,

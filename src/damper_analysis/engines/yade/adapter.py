@@ -114,6 +114,12 @@ class YadeEngine(ProcessEngine):
     capabilities = Capabilities(
         label="YADE",
         effects=EVERY_EFFECT - {"rolling_resistance"},
+        global_damping=LawPart(
+            ("off",),
+            note="YADE's NewtonIntegrator.damping is Cundall's local damping of the absolute velocity of every dynamic "
+            "body (the box too), not of the motion relative to the box, and its LinearDragEngine is F = -6 pi nu r v "
+            "(absolute, proportional to the radius, not the mass); the reference solver takes 'viscous' and 'local'",
+        ),
         law={
             "normal": LawPart(("hertz",), exact=False),  # clipped at zero force (contact.py)
             # the incremental spring (effects.py); no law without one (LawPart.note)
