@@ -125,12 +125,12 @@ class LiggghtsEngine(ProcessEngine):
     capabilities = Capabilities(
         label="LIGGGHTS",
         effects=EVERY_EFFECT,
+        # viscous: fix addforce of an atom-style variable (templates/liggghts/global_damping.j2)
         global_damping=LawPart(
-            ("off",),
-            note="LIGGGHTS 3.8 has no damping relative to a moving mesh: `fix viscous` is F = -gamma v of the "
-            "absolute velocity (one gamma per atom type: mass-proportional only for one mass per type; with the box "
-            "moving it would damp the box's motion through the bed), and it has no local (Cundall) damping (LAMMPS' "
-            "later `fix damping/cundall` is not in 3.8); the reference solver takes 'viscous' and 'local'",
+            ("off", "viscous"),
+            note="LIGGGHTS 3.8 has no local (Cundall) damping (LAMMPS' later `fix damping/cundall` is not in 3.8), and "
+            "a fix addforce of -alpha_l |f| sign(v - v_box) would read the force before the walls' part of the same "
+            "step (their fix adds it in post_force too)",
         ),
         # model hertz, tangential history | no_history, rolling_friction cdt (effects.py LAW_PARTS)
         law={
@@ -163,6 +163,11 @@ class LiggghtsEngine(ProcessEngine):
         why = super().unsupported(scene)
         if why is not None:
             return why
+        if scene.effects.global_damping.on and scene.box_motion == "harmonic":
+            return (
+                "does not take effects.global_damping with a prescribed (harmonic) box: the deck's work input is the "
+                "walls' push only, not the damping's reaction (not built)"
+            )
         try:
             restitution_mapping(scene)
         except EngineError as err:

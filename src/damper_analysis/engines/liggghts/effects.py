@@ -101,6 +101,18 @@ def _harmonic_box_deck(plan: RunPlan) -> dict:
     }
 
 
+def _global_damping_mapping(plan: RunPlan) -> dict:
+    return {
+        "global_damping": {
+            "kind": "viscous",
+            "alpha": plan.scene.effects.global_damping.coefficient,
+            "force": "exact: fix addforce of -alpha m (v - v_box) on every particle, its x reaction on the box",
+            "spin": "not damped (the reference solver damps it by -alpha I omega): LIGGGHTS 3.8 has no per-atom "
+            "torque fix",
+        }
+    }
+
+
 def _pair_deck(plan: RunPlan, values: PairValues | None, field: str) -> list[list[float]]:
     """The per-type-pair matrix of a contact coefficient (`field`) whose effect is on."""
     given = required(values, field)
@@ -210,7 +222,7 @@ EFFECTS: tuple[Effect, ...] = (
             Column(
                 "f_particles",
                 "measured: minus the x force of fix wall/gran on the particles (compute reduce sum of "
-                "f_force_walls[1], store_force) at the row's step",
+                "f_force_walls[1], store_force) at the row's step, and of the global damping when it is on",
                 lambda rows, p: -rows["wall_fx"].to_numpy(),
             ),
         ),
@@ -263,6 +275,20 @@ EFFECTS: tuple[Effect, ...] = (
         context=lambda p: {"box": {"damper": p.scene.container.damper}},
         columns=(Column("e_diss_damper", "integral of C V^2 over every step", _integral("p_damper")),),
         powers=("p_damper",),
+    ),
+    Effect(
+        "global_damping",
+        on=lambda p: p.scene.effects.global_damping.kind == "viscous",
+        context=lambda p: {"global_damping": {"alpha": p.scene.effects.global_damping.coefficient}},
+        columns=(
+            Column(
+                "e_diss_global_damping",
+                "integral of alpha m |v - v_box|^2 summed over the particles, every step",
+                _integral("p_global_damping"),
+            ),
+        ),
+        mapping=_global_damping_mapping,
+        powers=("p_global_damping",),
     ),
     Effect(
         "drive",

@@ -244,6 +244,10 @@ def build_trace(plan: RunPlan, outdir: Path, log: Path) -> tuple[pd.DataFrame, d
         walls_on_particles = np.zeros(len(rows))
     contact_diss = walls_on_particles - (particles - particles[0])
     total = contact_diss.copy()
+    if "e_diss_global_damping" in table:
+        # the balance closed above holds the global damping's loss too (its reaction is in
+        # the work on the box): the contacts' share is the rest
+        contact_diss = contact_diss - table["e_diss_global_damping"].to_numpy()
     if "e_diss_damper" in table:
         total += table["e_diss_damper"].to_numpy()
     table["e_diss_total"] = total
@@ -251,6 +255,10 @@ def build_trace(plan: RunPlan, outdir: Path, log: Path) -> tuple[pd.DataFrame, d
         "closed by the balance: damper dissipation + contact dissipation, the latter = work of the walls on the "
         "particles - change of particle kinetic, rotational, gravitational and contact energy (includes "
         "integration error)"
+    ) + (
+        "; it holds the global damping's loss, whose work on the box is in that of the walls"
+        if "e_diss_global_damping" in table
+        else ""
     )
     checks["initial_energy"] = float(table[[c for c in STORED if c in table]].iloc[0].sum())
     checks["contact_dissipation_final"] = float(contact_diss[-1])

@@ -118,7 +118,7 @@ class YadeEngine(ProcessEngine):
             ("off",),
             note="YADE's NewtonIntegrator.damping is Cundall's local damping of the absolute velocity of every dynamic "
             "body (the box too), not of the motion relative to the box, and its LinearDragEngine is F = -6 pi nu r v "
-            "(absolute, proportional to the radius, not the mass); the reference solver takes 'viscous' and 'local'",
+            "(absolute, proportional to the radius, not the mass)",
         ),
         law={
             "normal": LawPart(("hertz",), exact=False),  # clipped at zero force (contact.py)
