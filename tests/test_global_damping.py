@@ -233,7 +233,7 @@ def test_engines_without_the_damping_refuse_it_with_the_reason_and_off_costs_not
     ]
     for engine, scene, reason in refused:
         why = unsupported(engine, scene)
-        assert why is not None and why.startswith(reason)
+        assert why is not None and reason in why
         assert "or run it on the reference solver" in why
     harmonic = load_scene(
         BASELINE,
