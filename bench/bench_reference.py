@@ -449,7 +449,8 @@ def main(argv=None):
     head = f"{'particles':>9} {'us/step':>9} {'us/(particle step)':>19} {'contacts/particle':>18}"
     head += "".join(f" {f'wall us/step {th}t':>17}" for th in a.threads)
     if a.liggghts:
-        head += f" {'LIGGGHTS us/(particle step)':>27} {'its contacts/particle':>21} {'LIGGGHTS/reference':>18}"
+        head += f" {'LIGGGHTS us/(particle step)':>27} {'its Loop time':>13} {'its contacts/particle':>21}"
+        head += f" {'LIGGGHTS/reference':>18}"
     if a.lammps:
         for style in LAMMPS_STYLES:
             head += f" {f'LAMMPS {style} us/(p. step)':>36} {'its contacts/particle':>21} {'it/reference':>12}"
@@ -486,14 +487,15 @@ def main(argv=None):
         line = f"{n:>9} {row['us_step']:>9.1f} {row['us_step'] / n:>19.4f} {row['contacts']:>18.2f}"
         line += "".join(f" {row['wall'][th]:>17.1f}" if th in runs else f" {'-':>17}" for th in a.threads)
         if lig:
-            line += f" {lig['us_step'] / n:>27.4f} {lig['contacts']:>21.2f} {lig['us_step'] / row['us_step']:>17.2f}x"
+            line += f" {lig['us_step'] / n:>27.4f} {lig['wall_us_step'] / n:>13.4f} {lig['contacts']:>21.2f}"
+            line += f" {lig['us_step'] / row['us_step']:>17.2f}x"
         for q in lmp.values():
             line += f" {q['us_step'] / n:>36.4f} {q['contacts']:>21.2f} {q['us_step'] / row['us_step']:>11.2f}x"
         print(line + f" {resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024:>12.0f}", flush=True)
     print(
         f"(us columns: CPU time of the {a.threads[0]}-thread run; wall: elapsed time per thread count; "
         f"fastest of {a.repeat} rounds"
-        + ("; LIGGGHTS: CPU time, one process, two runs differenced" if a.liggghts else "")
+        + ("; LIGGGHTS: CPU time, one process, two runs differenced; its Loop time: elapsed" if a.liggghts else "")
         + (
             f"; LAMMPS: the CPU time of its Loop time, one process, after {a.lammps_settle} untimed steps"
             if a.lammps
