@@ -361,10 +361,12 @@ def step_parts(n: int, bed: dict, dt: float, repeat: int) -> dict:
     for loop, args in loops.values():  # compile untimed
         loop(1, *args)
     best = dict.fromkeys(["step", *loops], math.inf)
-    builds, stepped = int(nb.meta[1]), 0
+    builds, stepped = 0, 0  # the steps' own list builds (not the timed builds' below)
     for _ in range(repeat):
+        before = int(nb.meta[1])
         t0 = time.process_time()
         kern.run_steps(calls, *state)
+        builds += int(nb.meta[1]) - before
         stepped += calls
         best["step"] = min(best["step"], 1e6 * (time.process_time() - t0) / calls)
         for name, (loop, args) in loops.items():
@@ -374,7 +376,7 @@ def step_parts(n: int, bed: dict, dt: float, repeat: int) -> dict:
             best[name] = min(best[name], 1e6 * (time.process_time() - t0) / m)
     return dict(
         best,
-        builds_per_step=(int(nb.meta[1]) - builds) / stepped,
+        builds_per_step=builds / stepped,
         pairs=int(nb.meta[0]),
         touching=int(pc.count.sum()),
         wall_contacts=int(wc.count.sum()),
