@@ -67,6 +67,9 @@ def main(spec: Path, folder: Path, workdir: Path, model: str, column: str, names
             "liggghts_s": " ".join(f"{v:.3f}" for v in lig),
             "observed_s": float(pred["observed"]),
             "predictive": f"[{float(pred['low']):.3f}, {float(pred['high']):.3f}] ({pred['interval']})",
+            # the kind and n of the table's intervals, as columns (tests/test_intervals_labelled.py)
+            "interval_kind": "t-CI of each engine's mean (95 %); paired t-CI of the difference (1 - 2 alpha)",
+            "n": int(ok.sum()),
         }
         for engine, v in (("reference", ref), ("liggghts", lig)):
             good = v[np.isfinite(v)]
