@@ -27,7 +27,7 @@ def main(workdir: Path, models: list[str] | None) -> None:
         out = HERE / "table2" / model
         out.mkdir(parents=True, exist_ok=True)
         for f in src.iterdir():
-            if f.suffix in (".csv", ".yaml", ".png") and f.name != "cpu_seconds.csv":
+            if f.suffix in (".csv", ".yaml", ".png", ".html") and f.name != "cpu_seconds.csv":
                 shutil.copy(f, out / f.name)
 
 
