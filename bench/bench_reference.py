@@ -124,10 +124,10 @@ def timed(n: int, bed: dict, steps: int, dt: float, threads: int) -> dict:
     )
 
 
-def liggghts_scene(n: int, bed: dict, steps: int, dt: float, settle: float):
+def liggghts_scene(n: int, bed: dict, steps: int, dt: float, settle: float, rows_every: int | None = None):
     """The bed as an explicit-positions scene for the package's LIGGGHTS deck: the box and
     spheres of baseline_free_decay(n), dt fixed, the box held for `settle` s, then `steps`
-    steps of free decay. The positions are spread by 3e-5 about the floor (a scene's
+    steps of free decay, a row every `rows_every` steps (default steps / 4). The positions are spread by 3e-5 about the floor (a scene's
     explicit positions must not overlap; the settled bed overlaps by ~1e-8 m)."""
     from damper_analysis.model.packaged import config_path
     from damper_analysis.model.scene import load_scene
@@ -147,7 +147,7 @@ def liggghts_scene(n: int, bed: dict, steps: int, dt: float, settle: float):
             "timestep_fraction": None,
             "settling_time": settle,
             "duration": steps * dt,
-            "output_interval": steps * dt / 4,
+            "output_interval": (rows_every or steps / 4) * dt,
         },
     }
     return load_scene(config_path("scenes", "baseline.yaml"), override)
@@ -175,7 +175,9 @@ def liggghts_timed(n: int, bed: dict, steps: int, dt: float, settle: float) -> d
     for k in (1, 2):
         with tempfile.TemporaryDirectory(prefix="bench_reference_liggghts_") as tmp:
             c0 = child_cpu()
-            meta = LiggghtsEngine().run(liggghts_scene(n, bed, k * steps, dt, settle), Path(tmp)).meta
+            # the rows of the `steps` run in both (the longer run's 4 rows a box period would be refused)
+            scene = liggghts_scene(n, bed, k * steps, dt, settle, rows_every=steps / 4)
+            meta = LiggghtsEngine().run(scene, Path(tmp)).meta
             cpu[k] = child_cpu() - c0
             if k == 1:
                 loop_us = float(meta["us_per_step"])
