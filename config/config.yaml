@@ -23,16 +23,19 @@ engine_seeds: {}
 
 # Scene overrides applied to every case before the study's own (dotted keys).
 # The numerical setting is measured, not assumed (docs/results/accuracy/README.md): contact
-# softening E x 0.1 with a step of 0.2 of the (softened) critical step. On the reference it
-# holds 1 % on the energy dissipated in the first 3 periods (-0.12 %, 95 % regression t-CI
-# [-0.40, +0.17], n = 81 runs) and 5 % on the decay time (+0.34 %, 95 % regression t-CI
-# [-3.44, +4.12], n = 81), not shown within 2 % (that takes stiff contacts at 0.2, 2.6x its
-# CPU; 1 % on the decay time is not shown by any setting on these runs); errors against the
-# converged setting (stiff, 0.1) from the pooled regression of all runs. On LIGGGHTS and YADE
-# it was chosen on 3 and 2 seeds (the 2-SE rule of 2026-12-23) and is not re-measured yet.
-# It costs 4x less CPU per run than the converged setting. E x 0.01 at 0.2 holds the same
-# targets at half its CPU but is left out: lead would reach 5.3 % of its radius in overlap
-# at the expected impact speed, beyond the 5 % where Hertz's small-strain law holds.
+# softening E x 0.1 with a step of 0.2 of the (softened) critical step. Errors against each
+# engine's converged setting (stiff, 0.1), from the pooled regression of all its runs: on the
+# reference it holds 1 % on the energy dissipated in the first 3 periods (-0.10 %, 95 %
+# regression t-CI [-0.34, +0.15], n = 118 runs) and 5 % on the decay time (-0.35 %, [-3.31,
+# +2.62], n = 118), not shown within 2 % (that takes stiff contacts at the paper's dt, 1.3x
+# its CPU; 1 % stiff at 0.2, 2.4x; both pooled, not established by a second seed sample);
+# on LIGGGHTS it holds 2 % on the energy (-0.49 %, [-1.44,
+# +0.46], n = 16, 3 seeds) and is not shown within 5 % on the decay time on 3 seeds; on YADE
+# it is not measured by an ensemble (one bed follows its finest step to 2.9e-6 of the
+# amplitude for 1 ms). It costs 4x less CPU per run than the converged setting. E x 0.01 at
+# 0.2 holds the same targets on the reference at half its CPU but is left out: lead would
+# reach 5.3 % of its radius in overlap at the expected impact speed, beyond the 5 % where
+# Hertz's small-strain law holds.
 overrides:
   stiffness_scale: 0.1
   numerics.timestep_fraction: 0.2

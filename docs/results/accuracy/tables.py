@@ -158,9 +158,10 @@ if SPLIT is not None:
         sruns = sruns.groupby("engine").filter(lambda g: g["seed"].nunique() >= 3)
         if len(sruns):
             by_sample[name] = P.study_tables(sruns, converged, orders, targets, measures)[:2]
+    both = set.intersection(*(set(st["engine"]) for st, _ in by_sample.values())) if by_sample else set()
     for r in recs.to_dict("records"):
-        if not isinstance(r["setting"], str):
-            continue
+        if not isinstance(r["setting"], str) or r["engine"] not in both:
+            continue  # an engine with one sample (under 3 seeds in the other) is not replicated
         row = {k: r[k] for k in ("engine", "measure", "target", "setting", "resolved", "seconds")}
         verdicts = []
         for name, (st, sr) in by_sample.items():
