@@ -189,7 +189,7 @@ if SPLIT is not None:
     print(replication.to_string())
 kw = dict(labels=labels, targets=targets, paper_case=paper, default_case=default)
 head = [m for m in measures if m in P.HEADLINE]
-accuracy_figure(settings, recs, OUT / "accuracy.png", measures=head, **kw)
+accuracy_figure(settings, recs, OUT / "accuracy.png", measures=head, unmeasured=["yade"], **kw)
 accuracy_figure(settings, recs, OUT / "accuracy_rates.png", measures=[m for m in measures if m not in head], **kw)
 pd.set_option("display.width", 250)
 print(

@@ -36,6 +36,7 @@ def accuracy_figure(
     targets: Sequence[float],
     paper_case: tuple[str, str] | None = None,
     default_case: tuple[str, str] | None = None,
+    unmeasured: Sequence[str] = (),
 ) -> None:
     """The accuracy each setting is shown to hold against its CPU per run, log axes, one
     panel per engine (rows) and measure (columns). A setting's marker is its bound (the
@@ -46,7 +47,8 @@ def accuracy_figure(
     paper's dt ringed and the default boxed; the panel's title names the setting per target
     and its cost. Above the panels, one line per engine answers the tightest target: the
     setting that holds it on each measure and its CPU per run (the figure is read at a
-    report's width, so the answer does not hide in the panels' small print)."""
+    report's width, so the answer does not hide in the panels' small print), and a line
+    for each of the `unmeasured` engines without runs here."""
     engines = list(dict.fromkeys(settings["engine"]))
     if not measures:  # the config judges none of this figure's measures: say so
         fig, ax = plt.subplots(figsize=(5.6, 2.0))
@@ -84,6 +86,7 @@ def accuracy_figure(
     ]
     fig.legend(handles=handles, loc="lower center", ncol=4, fontsize=9, frameon=False)
     head = headline(recs, engines, measures, labels, min(targets))
+    head += [f"{min(targets):.0%} on {e}:  not measured (no ensemble runs)" for e in unmeasured if e not in engines]
     fig.suptitle(
         "The cheapest setting that holds the tightest target (error against the engine's converged setting):\n"
         + "\n".join(head),
