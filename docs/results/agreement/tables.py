@@ -52,6 +52,15 @@ def _merged(base: dict, over: dict) -> dict:
     return out
 
 
+def _cpu(tree: Path, study: str, case: str, engine: str, seeds: list[int]) -> float:
+    """The mean CPU time of an engine's finished runs of a case, s: the workflow's benchmark
+    files' cpu_time (psutil's, sampled: a lower bound, ~2/3 of a reference run's solver CPU
+    measured alone), NaN when none has one."""
+    files = [tree / f"results/benchmarks/run_case/{study}/{case}/{engine}/seed{s}.tsv" for s in seeds]
+    cpu = [float(pd.read_csv(f, sep="\t")["cpu_time"].iloc[0]) for f in files if f.exists()]
+    return sum(cpu) / len(cpu) if cpu else math.nan
+
+
 def collect(tree: Path, out: Path, engines: list[str] | None = None) -> None:
     from damper_analysis.studies import seeds as study_seeds
     from damper_analysis.studies.aggregate import study_runs
@@ -84,6 +93,8 @@ def collect(tree: Path, out: Path, engines: list[str] | None = None) -> None:
                     "done_engine": len(done[e]),
                     "pairs": len(pairs),
                     "complete": len(pairs) == len(planned[e]) > 0,
+                    "cpu_s_reference": _cpu(tree, study, case, reference, done[reference]),
+                    "cpu_s_engine": _cpu(tree, study, case, e, done[e]),
                 }
             )
         ref_seeds = sorted({s for pairs in paired.values() for s in pairs})
@@ -185,6 +196,44 @@ def counts(agreement: pd.DataFrame, plan: pd.DataFrame) -> str:
     return "\n".join(lines)
 
 
+def _more(n: float, done: int, per_pair: float, n_max: int) -> str:
+    """CPU-h of the pairs beyond `done` that n asks for."""
+    return "out of reach" if n > n_max else f"{max(0, n - done) * per_pair:.2f}"
+
+
+def need(agreement: pd.DataFrame, runs: pd.DataFrame, plan: pd.DataFrame) -> str:
+    """Every comparison left inconclusive on its whole plan: the spread of its per-seed
+    difference, the pairs that settle it (at the measured difference taken as the true one,
+    as `seeds_to_settle`; and if the true difference were 0, as the plan assumed) and the CPU
+    the pairs beyond those run would take at the measured cost per pair (reference + engine,
+    the benchmarks' cpu_time: a lower bound)."""
+    from damper_analysis.results import statistics as st
+    from damper_analysis.studies.crosscheck import ALPHA, N_MAX, POWER
+
+    lines = [
+        "| engine | case | measure | pairs run | difference, spread per seed | pairs to settle (at the measured difference) | more CPU-h | pairs to settle (if the true difference were 0) | more CPU-h |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
+    for r in agreement.itertuples():
+        p = plan[(plan["study"] == r.study) & (plan["case"] == r.case) & (plan["engine"] == r.engine)].iloc[0]
+        if not p["complete"] or r.verdict != "inconclusive":
+            continue
+        side = runs[(runs["study"] == r.study) & (runs["case"] == r.case)].pivot_table(
+            index="seed", columns="engine", values=r.measure
+        )
+        pair = side[[r.engine, "reference"]].dropna()
+        sd = float((pair[r.engine] - pair["reference"]).std() / pair["reference"].mean())
+        at_zero = st.seeds_for_equivalence(sd, r.margin, 0.0, ALPHA, POWER, N_MAX)
+        per_pair = (p["cpu_s_reference"] + p["cpu_s_engine"]) / 3600
+
+        lines.append(
+            f"| {r.engine} | {r.case} | {r.measure} | {len(pair)} | {100 * r.relative_difference:+.2f} %, "
+            f"{100 * sd:.2f} % | {int(r.seeds_to_settle)} | {_more(r.seeds_to_settle, len(pair), per_pair, N_MAX)} | {at_zero} "
+            f"| {_more(at_zero, len(pair), per_pair, N_MAX)} |"
+        )
+    return "\n".join(lines)
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     sub = ap.add_subparsers(dest="command", required=True)
@@ -206,6 +255,8 @@ def main() -> None:
     print(table(agreement, runs, plan, engines))
     print()
     print(counts(agreement, plan))
+    print()
+    print(need(agreement[agreement["engine"].isin(engines)], runs, plan))
 
 
 if __name__ == "__main__":
