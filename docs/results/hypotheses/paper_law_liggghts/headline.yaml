@@ -22,4 +22,4 @@ calibrations:
       bracketed: true
       within_seed_noise: false
 runs:
-  paper_law_coulomb: 100
+  paper_law_coulomb: 108
