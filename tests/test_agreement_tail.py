@@ -29,8 +29,10 @@ Asserted on seeds 1-4 (~1.5 CPU s on the reference, ~10 on LIGGGHTS), each measu
   (decay time +2.3 %, energy -0.4 %), on the walls alone (+2.3 %, -0.1 %), a wall friction
   of 0.2 for 0.3 (decay time -5 %, 2 seeds): this chaotic scene resolves only what moves
   the tail by more than its spread; the contact laws are the closed-form tests' (e.g.
-  tests/test_reference_contact.py, tests/test_oblique.py). tests/mutation/run_mutations.py
-  runs it against the LIGGGHTS and reference mutations;
+  tests/test_reference_contact.py, tests/test_oblique.py). Against the mutations of
+  tests/mutation/run_mutations.py it fails on LIGGGHTS' box force with the wrong sign (the
+  fill no longer damps: no decay) and on its damper's dissipation left out (the energy),
+  not on its wall's Young's modulus doubled nor its restitution mapped for YADE's law;
 - the pipeline's own rule on the same runs (studies.crosscheck.engine_agreement, the config's
   margins: 1.5 % on the energy, 5 % on the decay time): LIGGGHTS does not differ.
 YADE is left out: 8.6-10.4 CPU s per run here (seed 1: decay time 0.451 s, +3.9 % of the

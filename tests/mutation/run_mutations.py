@@ -21,7 +21,9 @@ error, no test selected, no report) is an error of the script, never a catch. It
 table mutation -> tests that failed, selection by selection, and exits non-zero if a
 mutation was not caught by any selection or a pattern no longer matches. Not part of the
 default test run (it runs each engine's tests once per mutation: about an hour of CPU on
-2 cores; the analysis mutations take seconds each).
+2 cores; the analysis mutations take seconds each). Measured with --first-failure and
+without tests/test_agreement.py: the 14 analysis mutations 255 CPU s, the 4 LIGGGHTS ones
+410, the 5 of the reference 552 (baselines included).
 
     .venv/bin/python tests/mutation/run_mutations.py            # all mutations
     .venv/bin/python tests/mutation/run_mutations.py --check    # patterns only (seconds)
