@@ -8,6 +8,13 @@ calibrations:
       bracketed: true
       within_seed_noise: true
   global_local:
+    material:
+      value: 0.5311480886236206
+      achieved_decay_time: 1.0827477824814675
+      target_decay_time: 1.1
+      converged: true
+      bracketed: true
+      within_seed_noise: true
     number:
       value: 0.8856102478111532
       achieved_decay_time: 0.7018724647868514
@@ -16,5 +23,5 @@ calibrations:
       bracketed: true
       within_seed_noise: true
 runs:
-  global_viscous: 8
-  global_local: 11
+  global_viscous: 18
+  global_local: 24
