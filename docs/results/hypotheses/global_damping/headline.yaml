@@ -1,5 +1,12 @@
 calibrations:
   global_viscous:
+    material:
+      value: 0.25382353608649044
+      achieved_decay_time: 1.1203107263938865
+      target_decay_time: 1.1
+      converged: true
+      bracketed: true
+      within_seed_noise: true
     number:
       value: 0.5802957668615152
       achieved_decay_time: 0.7065963173554191
@@ -22,6 +29,13 @@ calibrations:
       converged: true
       bracketed: true
       within_seed_noise: true
+    size:
+      value: 0.5
+      achieved_decay_time: 1.539598332362612
+      target_decay_time: 1.5
+      converged: true
+      bracketed: true
+      within_seed_noise: true
 runs:
-  global_viscous: 18
-  global_local: 24
+  global_viscous: 42
+  global_local: 44
